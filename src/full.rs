@@ -111,3 +111,45 @@ impl FullShaft {
         model
     }
 }
+
+/// A state of the reduced core carried into the full-order simulator: every
+/// shaft DOF from the reduction's transformation, `u = T q` (and the same
+/// for velocities and accelerations), the pedestal and the scalars as they
+/// are. The full model then starts on the same orbit as the reduced one,
+/// which lets the two be compared on one branch of motion where a faulted
+/// rotor has several.
+pub fn lift_state(
+    reduction: &crate::reduction::Reduction,
+    state: &rotorbed_core::State,
+) -> rotorbed_core::State<N_FULL> {
+    use rotorbed_core::geometry::{PEDESTAL_X, PEDESTAL_Y};
+    use rotorbed_core::reduced::{model_index, N_SHAFT, PEDESTAL};
+    use rotorbed_core::stepper::Kinematics;
+    let order = simulator_order();
+    let lift = |q: &nalgebra::SVector<f64, { rotorbed_core::reduced::N_DOF }>| {
+        let shaft = nalgebra::DVector::from_fn(N_SHAFT, |i, _| q[model_index(i)]);
+        let u = &reduction.transform * shaft;
+        let mut out = nalgebra::SVector::<f64, N_FULL>::zeros();
+        for (r, &dof) in order.iter().enumerate() {
+            out[r] = match dof {
+                PEDESTAL_X => q[PEDESTAL],
+                PEDESTAL_Y => q[PEDESTAL + 1],
+                d => u[d],
+            };
+        }
+        out
+    };
+    let k = &state.kinematics;
+    rotorbed_core::State {
+        kinematics: Kinematics {
+            displacement: lift(&k.displacement),
+            velocity: lift(&k.velocity),
+            acceleration: lift(&k.acceleration),
+        },
+        rotor_angle: state.rotor_angle,
+        speed: state.speed,
+        time: state.time,
+        multiplier: state.multiplier,
+        contact_force: state.contact_force,
+    }
+}

@@ -72,3 +72,37 @@ fn faulted_steady_state_1x_agrees_at_3000_rpm() {
         assert!((ar - af).abs() < 0.02 * af);
     });
 }
+
+/// A reduced state carried into the full model (`lift_state`, used by
+/// `rotorbed validate` to start both models on one orbit): the journals,
+/// discs and pedestal are boundary coordinates of the reduction, so every
+/// displacement output is the same number; velocities and accelerations
+/// carry over too, so the two models then move together (after 5 ms, taken
+/// mid-rub at 3000 rpm, disc 2 within 0.1 % of the rub clearance of the
+/// reduced model, against an orbit of ~400 µm; measured 1.3 nm).
+#[test]
+fn a_lifted_state_starts_the_full_model_on_the_reduced_orbit() {
+    big_stack(|| {
+        let mut p = Parameters::default();
+        p.initial_speed = 3000.0 * RPM;
+        let mut reduced = Simulator::new(p).unwrap();
+        reduced.step(0.5, p.initial_speed).unwrap();
+        let shaft = FullShaft::new();
+        let reduction = rotorbed::reduction::Reduction::new(&shaft, rotorbed::study::N_MODES);
+        let mut full = Simulator::<N_FULL>::with_model(p, &shaft.rotor_model()).unwrap();
+        full.set_state(rotorbed::full::lift_state(&reduction, &reduced.state()));
+        let (a, b) = (reduced.outputs().values(), full.outputs().values());
+        for (i, (x, y)) in a.iter().zip(&b).enumerate() {
+            assert!((x - y).abs() <= 1e-15 * x.abs().max(1e-6), "output {i}: {x} vs {y}");
+        }
+        let mut worst: f64 = 0.0;
+        for _ in 0..100 {
+            reduced.step(p.solver.time_step, p.initial_speed).unwrap();
+            full.step(p.solver.time_step, p.initial_speed).unwrap();
+            let (r, f) = (reduced.outputs(), full.outputs());
+            worst = worst.max((r.disk2_x - f.disk2_x).hypot(r.disk2_y - f.disk2_y));
+        }
+        println!("lifted: worst disc-2 difference over 5 ms {worst:.3e} m");
+        assert!(worst < 1e-3 * p.rub.clearance, "{worst} m");
+    })
+}

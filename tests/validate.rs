@@ -1,18 +1,47 @@
-//! `rotorbed validate` on the plain-penalty rub (`rub.tolerance = inf`):
-//! every target met. With the default augmented-Lagrange tolerance the
-//! faulted cases are not reproducible under a change of step or model (see
-//! docs/validation.md), so that run is reported, not asserted.
+//! `rotorbed validate`, asserted.
+//!
+//! With the default rigid rub (augmented Lagrange, ζ = 1 µm) every target is
+//! met except the faulted comparison at 4500 rpm, where disc 2 grazes the
+//! casing once a revolution: a motion that is not periodic, whose small ½X
+//! and 2X parts and Poincaré count differ between the models (its 1X and
+//! the step halving are met; see docs/validation.md). Those three checks are
+//! printed, not asserted. With the plain penalty rub (`rub.tolerance = inf`)
+//! every target is met.
 
-use rotorbed::cli::validate::{checks, Args};
+use rotorbed::cli::validate::{checks, Args, Check};
+
+fn run(params: Option<&str>) -> Vec<Check> {
+    let file = params.map(|text| {
+        let dir = std::env::temp_dir().join(format!("rotorbed-validate-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("params.toml");
+        std::fs::write(&path, text).unwrap();
+        path
+    });
+    let all = checks(&Args { settle: 2.0, record: 2.0, params: file }).unwrap();
+    assert_eq!(all.len(), 44);
+    all
+}
+
+/// The known exception with the rigid rub: the faulted peaks and period at
+/// 4500 rpm (not the step halving there).
+fn grazing_at_4500(c: &Check) -> bool {
+    c.case.starts_with("4500 rpm") && (c.target.starts_with("peaks") || c.target.starts_with("Poincaré"))
+}
+
+#[test]
+fn reduced_core_meets_the_targets_with_the_default_rigid_rub() {
+    let all = run(None);
+    for c in all.iter().filter(|c| grazing_at_4500(c)) {
+        println!("4500 rpm (reported): {} {}: error {:.3e}, limit {:.1e}", c.target, c.case, c.error, c.limit);
+    }
+    let missed: Vec<_> = all.iter().filter(|c| !c.passed() && !grazing_at_4500(c)).collect();
+    assert!(missed.is_empty(), "missed: {missed:#?}");
+}
 
 #[test]
 fn reduced_core_meets_every_target_with_the_penalty_rub() {
-    let dir = std::env::temp_dir().join(format!("rotorbed-validate-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let params = dir.join("penalty.toml");
-    std::fs::write(&params, "rub.tolerance = inf\n").unwrap();
-    let all = checks(&Args { settle: 2.0, record: 2.0, params: Some(params) }).unwrap();
-    assert_eq!(all.len(), 44);
+    let all = run(Some("rub.tolerance = inf\n"));
     let missed: Vec<_> = all.iter().filter(|c| !c.passed()).collect();
     assert!(missed.is_empty(), "missed: {missed:#?}");
 }

@@ -138,6 +138,8 @@ pub enum BuildError {
     Parameter(ParamError),
     /// No static equilibrium was found at this speed (rad/s).
     NoEquilibrium(f64),
+    /// The mass matrix is singular.
+    SingularMass,
 }
 
 impl fmt::Display for BuildError {
@@ -145,6 +147,7 @@ impl fmt::Display for BuildError {
         match self {
             BuildError::Parameter(e) => e.fmt(f),
             BuildError::NoEquilibrium(w) => write!(f, "no static equilibrium found at speed {w} rad/s"),
+            BuildError::SingularMass => write!(f, "the mass matrix is singular"),
         }
     }
 }
@@ -187,7 +190,14 @@ fn add_tangent(f: &mut NonlinearForce<N_NONLINEAR>, t: &ForceTangent, i: usize, 
 
 impl RotorLoad {
     /// Rub force at disc-2 position `q`, velocity `w`.
-    fn rub_force(&self, rub: &Rub, q: &NlVector, w: &NlVector, speed: f64, lambda: f64) -> crate::forces::rub::RubForce {
+    fn rub_force(
+        &self,
+        rub: &Rub,
+        q: &NlVector,
+        w: &NlVector,
+        speed: f64,
+        lambda: f64,
+    ) -> crate::forces::rub::RubForce {
         let p = pair(q, RUB_NODE);
         rub.force([p[0] - self.casing_centre[0], p[1] - self.casing_centre[1]], pair(w, RUB_NODE), speed, lambda)
     }
@@ -195,7 +205,8 @@ impl RotorLoad {
 
 impl NonlinearLoad<N_NONLINEAR> for RotorLoad {
     fn evaluate(&self, q: &NlVector, w: &NlVector, speed: f64, lambda: f64) -> NonlinearForce<N_NONLINEAR> {
-        let mut f = NonlinearForce { force: NlVector::zeros(), d_position: NlMatrix::zeros(), d_velocity: NlMatrix::zeros() };
+        let mut f =
+            NonlinearForce { force: NlVector::zeros(), d_position: NlMatrix::zeros(), d_velocity: NlMatrix::zeros() };
         let left = self.bearing.force_and_tangent(pair(q, LEFT_JOURNAL), pair(w, LEFT_JOURNAL), speed);
         f.force[LEFT_JOURNAL] += left.force[0];
         f.force[LEFT_JOURNAL + 1] += left.force[1];
@@ -235,7 +246,13 @@ impl NonlinearLoad<N_NONLINEAR> for RotorLoad {
     /// step's compliance at node 19 (the Schur complement of the step's
     /// Jacobian, contact spring included): a Newton step on `δ(λ) = 0`, so
     /// one or two passes meet the tolerance `ζ`.
-    fn update_multiplier(&self, q: &NlVector, lambda: f64, compliance: impl FnOnce() -> NlMatrix) -> Option<f64> {
+    fn update_multiplier(
+        &self,
+        q: &NlVector,
+        lambda: f64,
+        pass: u32,
+        compliance: impl FnOnce() -> NlMatrix,
+    ) -> Option<f64> {
         let rub = self.rub.as_ref()?;
         if self.rub_tolerance.is_infinite() {
             return None;
@@ -245,7 +262,13 @@ impl NonlinearLoad<N_NONLINEAR> for RotorLoad {
         if r.normal_force <= 0.0 {
             return (lambda != 0.0).then_some(0.0);
         }
-        if libm::fabs(r.penetration) < self.rub_tolerance {
+        // A loaded contact always takes one update in a step, even inside
+        // the tolerance: the update is a Newton step on δ(λ) that lands at
+        // |δ| ~ 1e-11 m, so the casing stays rigid. Else a light touch would
+        // be a 2e7 N/m spring and a firmer one a rigid wall, and a contact
+        // that persists would creep to ζ and snap back, a jump of ζ in a step
+        // that the motion feels as a train of small impacts.
+        if libm::fabs(r.penetration) < self.rub_tolerance && pass > 1 {
             return None;
         }
         // dδ/dλ = −nᵀ C n (the friction part of ∂f/∂λ turns δ only weakly
@@ -255,7 +278,8 @@ impl NonlinearLoad<N_NONLINEAR> for RotorLoad {
         let c = |a: usize, b: usize| compliance[(RUB_NODE + a, RUB_NODE + b)];
         let ncn = n[0] * (c(0, 0) * n[0] + c(0, 1) * n[1]) + n[1] * (c(1, 0) * n[0] + c(1, 1) * n[1]);
         let stiffness = if ncn > 0.0 { 1.0 / ncn } else { rub.stiffness };
-        Some(libm::fmax(0.0, lambda + stiffness * r.penetration))
+        let next = libm::fmax(0.0, lambda + stiffness * r.penetration);
+        (next != lambda).then_some(next)
     }
 }
 
@@ -317,6 +341,11 @@ pub struct Simulator<const N: usize = N_DOF> {
     scheme: Newmark,
     state: State<N>,
     operator: Option<StepOperator<N, N_NONLINEAR>>,
+    /// `M` factorised (accelerations from the equations of motion).
+    mass_lu: Lu<N>,
+    /// `M⁻¹E`: the velocity change of every coordinate per unit impulse on
+    /// node 19 in x and y, 1/kg (for the rub's impact law).
+    rub_mobility: SMatrix<f64, N, 2>,
     last_stats: StepStats,
 }
 
@@ -365,21 +394,40 @@ impl<const N: usize> Simulator<N> {
             wall_stiffness: b.wall_stiffness,
         };
         let l = params.looseness;
-        let loose = Looseness { foundation_stiffness: l.foundation_stiffness, bolt_stiffness: l.bolt_stiffness, gap: l.gap };
+        let loose =
+            Looseness { foundation_stiffness: l.foundation_stiffness, bolt_stiffness: l.bolt_stiffness, gap: l.gap };
         let sound = Looseness { bolt_stiffness: l.foundation_stiffness, ..loose };
-        let rub = Rub { clearance: params.rub.clearance, stiffness: params.rub.stiffness, friction: params.rub.friction, disc_radius: DISC_RADIUS };
+        let rub = Rub {
+            clearance: params.rub.clearance,
+            stiffness: params.rub.stiffness,
+            friction: params.rub.friction,
+            disc_radius: DISC_RADIUS,
+        };
 
         let mut sim = Self {
             params,
             dynamics,
             weight,
             disc_nodes: [model.disc1[0], model.disc1[1], model.disc2[0], model.disc2[1]],
-            load: RotorLoad { bearing, rub: None, rub_tolerance: params.rub.tolerance, casing_centre: [0.0; 2], support: sound },
+            load: RotorLoad {
+                bearing,
+                rub: None,
+                rub_tolerance: params.rub.tolerance,
+                casing_centre: [0.0; 2],
+                support: sound,
+            },
             scheme: Newmark { beta: params.solver.beta, gamma: params.solver.gamma },
             state: State::at_rest(params.initial_speed),
             operator: None,
+            mass_lu: Lu::new(dynamics.mass).ok_or(BuildError::SingularMass)?,
+            rub_mobility: SMatrix::zeros(),
             last_stats: StepStats::default(),
         };
+        for k in 0..2 {
+            let mut e = SVector::<f64, N>::zeros();
+            e[RUB_NODE + k] = 1.0;
+            sim.rub_mobility.set_column(k, &sim.mass_lu.solve(&e));
+        }
         // The casing is centred once, on the healthy rotor's equilibrium.
         let mut start = SVector::zeros();
         let centre = if params.rub.casing_auto {
@@ -398,7 +446,7 @@ impl<const N: usize> Simulator<N> {
         // Start from the healthy equilibrium: the disc is then inside the casing.
         let u = sim.static_equilibrium(speed, start).ok_or(BuildError::NoEquilibrium(speed))?;
         sim.state.kinematics.displacement = u;
-        sim.state.kinematics.acceleration = sim.acceleration(&sim.state.kinematics, speed, 0.0, 0.0, 0.0);
+        sim.state.kinematics.acceleration = sim.acceleration(&sim.load, &sim.state.kinematics, speed, 0.0, 0.0, 0.0);
         Ok(sim)
     }
 
@@ -466,19 +514,28 @@ impl<const N: usize> Simulator<N> {
         f
     }
 
-    /// Acceleration that satisfies the equations of motion at `k`.
-    fn acceleration(&self, k: &Kinematics<N>, speed: f64, accel: f64, phi: f64, lambda: f64) -> SVector<f64, N> {
+    /// Acceleration that satisfies the equations of motion at `k` under
+    /// `load`.
+    fn acceleration(
+        &self,
+        load: &RotorLoad,
+        k: &Kinematics<N>,
+        speed: f64,
+        accel: f64,
+        phi: f64,
+        lambda: f64,
+    ) -> SVector<f64, N> {
         let d = &self.dynamics;
         let q: NlVector = k.displacement.fixed_rows::<N_NONLINEAR>(0).into_owned();
         let w: NlVector = k.velocity.fixed_rows::<N_NONLINEAR>(0).into_owned();
         let mut rhs = self.external_load(phi, speed, accel)
             - (d.damping + d.gyroscopic * speed) * k.velocity
             - (d.stiffness + d.gyroscopic * accel) * k.displacement;
-        let f = self.load.evaluate(&q, &w, speed, lambda).force;
+        let f = load.evaluate(&q, &w, speed, lambda).force;
         for i in 0..N_NONLINEAR {
             rhs[i] += f[i];
         }
-        Lu::new(d.mass).map(|m| m.solve(&rhs)).unwrap_or_else(SVector::zeros)
+        self.mass_lu.solve(&rhs)
     }
 
     /// Static equilibrium `K u = f_weight + f_nl(u, 0)` at `speed` with the
@@ -544,7 +601,8 @@ impl<const N: usize> Simulator<N> {
         // 1 ms at h = 50 µs is 20 steps, not 21 for a rounding error).
         let ratio = interval / self.params.solver.time_step;
         let nearest = libm::round(ratio);
-        let steps = if nearest >= 1.0 && libm::fabs(ratio - nearest) <= 1e-9 * ratio { nearest } else { libm::ceil(ratio) };
+        let steps =
+            if nearest >= 1.0 && libm::fabs(ratio - nearest) <= 1e-9 * ratio { nearest } else { libm::ceil(ratio) };
         // (`ratio` is finite and positive here, so `steps` is not NaN.)
         if steps > u32::MAX as f64 {
             return Err(StepError::IntervalTooLong(interval));
@@ -573,8 +631,11 @@ impl<const N: usize> Simulator<N> {
                 .step(&self.dynamics, operator, &self.load, &s.kinematics, &f_ext, h, speed_k, &mut lambda)
                 .map_err(|cause| StepError::Solver { time: s.time + h, cause })?;
             self.last_stats.accumulate(stats);
+            let mut next = next;
+            let contact_force = self.close_contact(&mut next, h, speed_k, accel, phi, lambda);
             s = State {
                 kinematics: next,
+                contact_force,
                 rotor_angle: phi.rem_euclid_tau(),
                 speed: speed_k,
                 time: start.time + interval * (k as f64 / steps as f64),
@@ -587,18 +648,54 @@ impl<const N: usize> Simulator<N> {
         Ok(())
     }
 
+    /// The rub at the end of a step; returns its normal force in the
+    /// equations of motion there, N.
+    ///
+    /// With the penalty law (`ζ = ∞`) the contact is a spring and the step
+    /// is left as it is. With the augmented-Lagrange law the casing is rigid
+    /// (penetration below `ζ`), and the trapezoidal rule alone would let the
+    /// disc rebound off it with a restitution set by where the impact fell
+    /// within the step, and carry the step's impact force into the next
+    /// step's acceleration. So while the contact carries load at the end of
+    /// a step:
+    /// 1. the impulse of [`Rub::impulse`] on node 19 stops the disc's normal
+    ///    motion (velocity-level contact, plastic impact), changing every
+    ///    coordinate's velocity by `M⁻¹E Π`;
+    /// 2. the acceleration is that of the equations of motion with the
+    ///    contact force of a persisting contact ([`Rub::persistent_force`]),
+    ///    not the step's impulsive one.
+    fn close_contact(&self, k: &mut Kinematics<N>, h: f64, speed: f64, accel: f64, phi: f64, lambda: f64) -> f64 {
+        let Some(rub) = self.load.rub.as_ref() else { return 0.0 };
+        let c = self.load.casing_centre;
+        let node = |v: &SVector<f64, N>| [v[RUB_NODE], v[RUB_NODE + 1]];
+        let [x, y] = node(&k.displacement);
+        let position = [x - c[0], y - c[1]];
+        let touching = rub.contact(position, lambda).normal_force;
+        if self.load.rub_tolerance.is_infinite() || touching <= 0.0 {
+            return touching;
+        }
+        let m = &self.rub_mobility;
+        let mobility = [[m[(RUB_NODE, 0)], m[(RUB_NODE, 1)]], [m[(RUB_NODE + 1, 0)], m[(RUB_NODE + 1, 1)]]];
+        let (impulse, p) = rub.impulse(position, node(&k.velocity), speed, &mobility);
+        k.velocity += m * SVector::<f64, 2>::from(impulse);
+        let free = RotorLoad { rub: None, ..self.load };
+        k.acceleration = self.acceleration(&free, k, speed, accel, phi, 0.0);
+        0.5 * touching + p / h
+    }
+
     /// The outputs of SPEC §8 at the present state.
     pub fn outputs(&self) -> Outputs {
         let u = &self.state.kinematics.displacement;
         let mean = |a: [usize; 2], k: usize| 0.5 * (u[a[0] + k] + u[a[1] + k]);
         let [a, b, c, d] = self.disc_nodes;
         let (d1, d2) = ([a, b], [c, d]);
-        let contact = match &self.load.rub {
+        // Touching: the step's contact carried load, or the persisting one does.
+        let touching = match &self.load.rub {
             Some(rub) => {
                 let c = self.load.casing_centre;
-                rub.contact([u[RUB_NODE] - c[0], u[RUB_NODE + 1] - c[1]], self.state.multiplier).normal_force
+                rub.contact([u[RUB_NODE] - c[0], u[RUB_NODE + 1] - c[1]], self.state.multiplier).normal_force > 0.0
             }
-            None => 0.0,
+            None => false,
         };
         Outputs {
             disk1_x: mean(d1, 0),
@@ -611,8 +708,8 @@ impl<const N: usize> Simulator<N> {
             journal_right_y: u[RIGHT_JOURNAL + 1],
             pedestal_x: u[PEDESTAL],
             pedestal_y: u[PEDESTAL + 1],
-            rub_normal_force: contact,
-            rub_contact: contact > 0.0,
+            rub_normal_force: self.state.contact_force,
+            rub_contact: touching || self.state.contact_force > 0.0,
             rotor_angle: self.state.rotor_angle,
         }
     }

@@ -23,6 +23,9 @@ pub struct State<const N: usize = N_DOF> {
     pub time: f64,
     /// Augmented-Lagrange multiplier of the rub, N (warm start of the next step).
     pub multiplier: f64,
+    /// Normal force of the rub in the equations of motion at the end of the
+    /// last step, N (the `rub.normal_force` output).
+    pub contact_force: f64,
 }
 
 /// Why bytes are not a state.
@@ -46,13 +49,13 @@ impl core::fmt::Display for StateError {
     }
 }
 
-const MAGIC: [u8; 4] = *b"RBS1";
-const N_SCALARS: usize = 3 * N_DOF + 4;
+const MAGIC: [u8; 4] = *b"RBS2";
+const N_SCALARS: usize = 3 * N_DOF + 5;
 
 impl<const N: usize> State<N> {
     /// At rest at `u = 0`, angle 0, speed `speed`.
     pub fn at_rest(speed: f64) -> Self {
-        Self { kinematics: Kinematics::zero(), rotor_angle: 0.0, speed, time: 0.0, multiplier: 0.0 }
+        Self { kinematics: Kinematics::zero(), rotor_angle: 0.0, speed, time: 0.0, multiplier: 0.0, contact_force: 0.0 }
     }
 }
 
@@ -68,7 +71,13 @@ impl State<N_DOF> {
         for (v, vector) in vectors.iter().enumerate() {
             out[v * N_DOF..(v + 1) * N_DOF].copy_from_slice(vector.as_slice());
         }
-        out[3 * N_DOF..].copy_from_slice(&[self.rotor_angle, self.speed, self.time, self.multiplier]);
+        out[3 * N_DOF..].copy_from_slice(&[
+            self.rotor_angle,
+            self.speed,
+            self.time,
+            self.multiplier,
+            self.contact_force,
+        ]);
         out
     }
 
@@ -102,13 +111,14 @@ impl State<N_DOF> {
             return Err(StateError::NotFinite);
         }
         let vector = |v: usize| SVector::<f64, N_DOF>::from_column_slice(&s[v * N_DOF..(v + 1) * N_DOF]);
-        let [rotor_angle, speed, time, multiplier] = [s[3 * N_DOF], s[3 * N_DOF + 1], s[3 * N_DOF + 2], s[3 * N_DOF + 3]];
+        let [rotor_angle, speed, time, multiplier, contact_force] = [0, 1, 2, 3, 4].map(|i| s[3 * N_DOF + i]);
         Ok(Self {
             kinematics: Kinematics { displacement: vector(0), velocity: vector(1), acceleration: vector(2) },
             rotor_angle,
             speed,
             time,
             multiplier,
+            contact_force,
         })
     }
 }

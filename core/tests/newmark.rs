@@ -48,9 +48,6 @@ impl<const NL: usize> NonlinearLoad<NL> for NoLoad {
     fn evaluate(&self, _: &SVector<f64, NL>, _: &SVector<f64, NL>, _: f64, _: f64) -> NonlinearForce<NL> {
         zero_force()
     }
-    fn update_multiplier(&self, _: &SVector<f64, NL>, _: f64, _: impl FnOnce() -> SMatrix<f64, NL, NL>) -> Option<f64> {
-        None
-    }
 }
 
 /// *Linear* springs and dashpots handed to the stepper through the
@@ -96,9 +93,6 @@ impl<const NL: usize> NonlinearLoad<NL> for Springs<NL> {
         let (k, c) = (self.stiffness(), self.damping());
         NonlinearForce { force: -(k * q) - c * w, d_position: -k * self.tangent, d_velocity: -c * self.tangent }
     }
-    fn update_multiplier(&self, _: &SVector<f64, NL>, _: f64, _: impl FnOnce() -> SMatrix<f64, NL, NL>) -> Option<f64> {
-        None
-    }
 }
 
 /// Cubic (Duffing) spring `f = −k₃ q³` on coordinate 0, potential `k₃q⁴/4`;
@@ -123,9 +117,6 @@ impl NonlinearLoad<1> for Cubic {
             d_position: SMatrix::from([[-3.0 * self.k3 * x * x * self.tangent]]),
             d_velocity: SMatrix::zeros(),
         }
-    }
-    fn update_multiplier(&self, _: &SVector<f64, 1>, _: f64, _: impl FnOnce() -> SMatrix<f64, 1, 1>) -> Option<f64> {
-        None
     }
 }
 
@@ -163,6 +154,7 @@ impl NonlinearLoad<1> for Wall {
         &self,
         q: &SVector<f64, 1>,
         lambda: f64,
+        _: u32,
         compliance: impl FnOnce() -> SMatrix<f64, 1, 1>,
     ) -> Option<f64> {
         let delta = q[0];

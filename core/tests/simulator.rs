@@ -3,7 +3,7 @@
 //! state round trips and parameter validation.
 
 use rotorbed_core::params::{Parameters, BOOLEAN_PARAMETERS, REAL_PARAMETERS, RPM};
-use rotorbed_core::reduced::{LEFT_JOURNAL, RIGHT_JOURNAL, RUB_NODE, PEDESTAL};
+use rotorbed_core::reduced::{LEFT_JOURNAL, PEDESTAL, RIGHT_JOURNAL, RUB_NODE};
 use rotorbed_core::{Simulator, State};
 
 fn at_speed(rpm: f64) -> Simulator {
@@ -37,7 +37,10 @@ fn run_up_from_rest_to_10000_rpm_with_both_faults() {
         sim.step(dt, top * k as f64 / n as f64).unwrap_or_else(|e| panic!("step {k}: {e}"));
         let o = sim.outputs();
         let all = [o.disk1_x, o.disk1_y, o.disk2_x, o.disk2_y, o.journal_left_x, o.journal_left_y, o.journal_right_x];
-        assert!(all.iter().chain(&[o.journal_right_y, o.pedestal_x, o.pedestal_y, o.rub_normal_force]).all(|v| v.is_finite()));
+        assert!(all
+            .iter()
+            .chain(&[o.journal_right_y, o.pedestal_x, o.pedestal_y, o.rub_normal_force])
+            .all(|v| v.is_finite()));
         assert!((0.0..std::f64::consts::TAU).contains(&o.rotor_angle));
         contacts += o.rub_contact as u32;
         for e in eccentricities(&sim) {
@@ -52,7 +55,10 @@ fn run_up_from_rest_to_10000_rpm_with_both_faults() {
 
 /// Newton converges at the paper's three speeds with both faults, from
 /// static equilibrium through the start-up transient to the faulted steady
-/// state; the iteration counts are printed (`--nocapture`).
+/// state; the iteration counts are printed (`--nocapture`). Steps in which
+/// the rub carries load take two augmented-Lagrange passes (the multiplier
+/// is always updated once), hence up to about twice the iterations where
+/// the disc rubs all round (3000 rpm).
 #[test]
 fn newton_converges_at_3000_4500_8000_rpm_with_both_faults() {
     for rpm in [3000.0, 4500.0, 8000.0] {
@@ -67,16 +73,20 @@ fn newton_converges_at_3000_4500_8000_rpm_with_both_faults() {
             passes = passes.max(s.multiplier_passes);
             steps += 1;
         }
-        println!("{rpm} rpm: Newton iterations mean {:.2}, max {worst}; AL passes max {passes}", total as f64 / steps as f64);
+        println!(
+            "{rpm} rpm: Newton iterations mean {:.2}, max {worst}; AL passes max {passes}",
+            total as f64 / steps as f64
+        );
         assert!(worst <= 12, "{rpm} rpm: a step needed {worst} Newton iterations");
-        assert!(total as f64 / steps as f64 <= 5.0);
+        assert!(total as f64 / steps as f64 <= 8.0);
     }
 }
 
 /// Wherever disc 2 touches the casing after a step, its penetration is
 /// below the tolerance ζ (the augmented-Lagrange loop did its job), and the
 /// loop needed only a few passes. Checked at 8000 rpm with the default
-/// parameters, where disc 2 rubs once or twice a revolution.
+/// parameters, through the start-up transient in which disc 2 hits and
+/// rubs the casing.
 #[test]
 fn augmented_lagrange_meets_the_penetration_tolerance() {
     let mut p = Parameters::default();
@@ -112,6 +122,55 @@ fn augmented_lagrange_meets_the_penetration_tolerance() {
     assert!(deepest > zeta, "penalty alone penetrated only {deepest} m");
 }
 
+/// The rigid casing's impact law (plastic, velocity level): after every
+/// step in which the contact carries load, disc 2 has no velocity normal
+/// to the casing, on the first touch as in sustained rub. And the reported
+/// `rub.normal_force` is a force, not an impulse per step: at 3000 rpm,
+/// where disc 2 rubs all round, its mean over 0.2 s from one state is the
+/// same at h and h/2 (an impulse-per-step artefact would differ by 2×; a
+/// rebound the trapezoidal rule left in would show as a normal velocity).
+#[test]
+fn rub_contact_is_plastic_and_its_force_independent_of_the_step() {
+    let mut p = Parameters::default();
+    p.initial_speed = 3000.0 * RPM;
+    let mut sim = Simulator::new(p).unwrap();
+    let c = sim.casing_centre();
+    let h = p.solver.time_step;
+    let mut loaded = 0;
+    for _ in 0..(1.0 / h) as usize {
+        sim.step(h, p.initial_speed).unwrap();
+        let s = sim.state();
+        let (u, v) = (s.kinematics.displacement, s.kinematics.velocity);
+        let (x, y) = (u[RUB_NODE] - c[0], u[RUB_NODE + 1] - c[1]);
+        let r = x.hypot(y);
+        let normal_velocity = (x * v[RUB_NODE] + y * v[RUB_NODE + 1]) / r;
+        if s.multiplier > 0.0 {
+            loaded += 1;
+            assert!(normal_velocity.abs() < 1e-12, "normal velocity {normal_velocity} m/s at t = {}", s.time);
+        }
+    }
+    assert!(loaded > 1000, "only {loaded} loaded steps");
+    let start = sim.state();
+    let mean_force = |h: f64| {
+        let mut q = p;
+        q.solver.time_step = h;
+        let mut s = Simulator::new(q).unwrap();
+        s.set_state(start);
+        let n = (0.2 / h).round() as usize;
+        (0..n)
+            .map(|_| {
+                s.step(h, p.initial_speed).unwrap();
+                s.outputs().rub_normal_force
+            })
+            .sum::<f64>()
+            / n as f64
+    };
+    let (whole, half) = (mean_force(h), mean_force(0.5 * h));
+    println!("mean rub normal force over 0.2 s: {whole:.4} N at h, {half:.4} N at h/2");
+    assert!(whole > 1.0, "disc 2 must rub: mean force {whole} N");
+    assert!((whole - half).abs() < 0.01 * whole, "{whole} N at h vs {half} N at h/2");
+}
+
 /// The static equilibrium balances the weight: the vertical oil-film forces
 /// of both bearings carry the whole rotor (shaft mass from the element
 /// matrices, independent of the reduction) at 3000 rpm with faults off.
@@ -132,9 +191,14 @@ fn static_equilibrium_carries_the_weight() {
     };
     let left = b.force([u[0], u[1]], [0.0; 2], p.initial_speed);
     let right = b.force([u[2] - u[6], u[3] - u[7]], [0.0; 2], p.initial_speed);
-    let shaft_mass: f64 = rotorbed_core::assembly::shaft_elements().iter().map(|e| e.area() * e.length * e.material.density).sum();
+    let shaft_mass: f64 =
+        rotorbed_core::assembly::shaft_elements().iter().map(|e| e.area() * e.length * e.material.density).sum();
     let weight = shaft_mass * p.gravity;
-    assert!(((left[1] + right[1]) - weight).abs() < 1e-8 * weight, "films carry {} N of {weight} N", left[1] + right[1]);
+    assert!(
+        ((left[1] + right[1]) - weight).abs() < 1e-8 * weight,
+        "films carry {} N of {weight} N",
+        left[1] + right[1]
+    );
     assert!((left[0] + right[0]).abs() < 1e-8 * weight, "net horizontal film force {}", left[0] + right[0]);
     // The pedestal sits on the foundation under the right film's load plus its own weight.
     let seat = -(right[1] + p.pedestal.mass * p.gravity) / p.looseness.foundation_stiffness;
@@ -212,7 +276,9 @@ fn bad_parameters_are_refused_by_name() {
 fn bad_steps_are_refused_without_touching_the_state() {
     let mut sim = at_speed(3000.0);
     let before = sim.state();
-    for (dt, w) in [(0.0, 100.0), (-1e-3, 100.0), (f64::NAN, 100.0), (1e-3, f64::NAN), (1e-3, f64::INFINITY), (1e300, 1.0)] {
+    for (dt, w) in
+        [(0.0, 100.0), (-1e-3, 100.0), (f64::NAN, 100.0), (1e-3, f64::NAN), (1e-3, f64::INFINITY), (1e300, 1.0)]
+    {
         assert!(sim.step(dt, w).is_err(), "step({dt}, {w}) accepted");
         assert_eq!(sim.state(), before);
     }
@@ -255,5 +321,9 @@ fn output_values_follow_their_names() {
     let at = |name: &str| v[rotorbed_core::Outputs::NAMES.iter().position(|n| *n == name).unwrap()];
     assert_eq!((at("disk1.x"), at("disk2.y"), at("journal_right.x"), at("pedestal.y")), (1.0, 4.0, 7.0, 10.0));
     assert_eq!((at("rub.normal_force"), at("rub.contact"), at("rotor_angle")), (11.0, 1.0, 13.0));
-    assert_eq!(rotorbed_core::Outputs::UNITS[rotorbed_core::Outputs::NAMES.iter().position(|n| *n == "rub.normal_force").unwrap()], "N");
+    assert_eq!(
+        rotorbed_core::Outputs::UNITS
+            [rotorbed_core::Outputs::NAMES.iter().position(|n| *n == "rub.normal_force").unwrap()],
+        "N"
+    );
 }

@@ -21,7 +21,6 @@ use rotorbed_core::{Outputs, Simulator};
 
 use crate::full::{FullShaft, N_FULL};
 
-
 /// An error for people: one line, naming what is wrong.
 pub type CliError = String;
 
@@ -184,6 +183,22 @@ impl AnySimulator {
         })
     }
 
+    /// The chosen model with `params`, continuing from `state` of the
+    /// reduced core (carried into the full model by [`crate::full::lift_state`]).
+    pub fn from_reduced_state(
+        kind: ModelKind,
+        params: Parameters,
+        state: &rotorbed_core::State,
+        reduction: &crate::reduction::Reduction,
+    ) -> Result<Self, CliError> {
+        let mut sim = Self::new(kind, params)?;
+        match &mut sim {
+            AnySimulator::Reduced(s) => s.set_state(*state),
+            AnySimulator::Full(s) => s.set_state(crate::full::lift_state(reduction, state)),
+        }
+        Ok(sim)
+    }
+
     /// [`Simulator::step`].
     pub fn step(&mut self, interval: f64, speed: f64) -> Result<(), CliError> {
         match self {
@@ -219,7 +234,11 @@ mod tests {
 
     #[test]
     fn toml_keys_dotted_or_nested_set_the_named_parameters() {
-        let p = parameters_from_toml("unbalance = 2e-4\n[bearing]\nclearance = 2.5e-4\n[rub]\nenabled = false\n", Parameters::default()).unwrap();
+        let p = parameters_from_toml(
+            "unbalance = 2e-4\n[bearing]\nclearance = 2.5e-4\n[rub]\nenabled = false\n",
+            Parameters::default(),
+        )
+        .unwrap();
         assert_eq!(p.unbalance, 2e-4);
         assert_eq!(p.bearing.clearance, 2.5e-4);
         assert!(!p.rub.enabled);

@@ -10,7 +10,7 @@ use rotorbed_core::params::{Parameters, RPM};
 use super::{load_parameters, AnySimulator, CliError, Faults, ModelKind};
 use crate::full::FullShaft;
 use crate::reduction::Reduction;
-use crate::signal::{amplitude_spectrum, order_peaks, orbit_size, period_count, poincare, PERIOD_TOLERANCE};
+use crate::signal::{amplitude_spectrum, orbit_size, order_peaks, period_count, poincare, PERIOD_TOLERANCE};
 use crate::study::{self, LinearRotor};
 
 /// Options of `rotorbed validate`.
@@ -69,11 +69,28 @@ pub struct Record {
 pub fn record(kind: ModelKind, mut p: Parameters, rpm: f64, settle: f64, length: f64) -> Result<Record, CliError> {
     p.initial_speed = rpm * RPM;
     let mut sim = AnySimulator::new(kind, p)?;
-    sim.step(settle, p.initial_speed)?;
+    record_from(&mut sim, rpm, settle, length)
+}
+
+/// The reduced core at `rpm` after settling `settle` s from its static
+/// equilibrium: the common start of the faulted comparisons.
+pub fn settled_state(mut p: Parameters, rpm: f64, settle: f64) -> Result<rotorbed_core::State, CliError> {
+    p.initial_speed = rpm * RPM;
+    let mut sim = rotorbed_core::Simulator::new(p).map_err(|e| e.to_string())?;
+    sim.step(settle, p.initial_speed).map_err(|e| e.to_string())?;
+    Ok(sim.state())
+}
+
+/// Runs `sim` on at constant `rpm`: settle, then record.
+pub fn record_from(sim: &mut AnySimulator, rpm: f64, settle: f64, length: f64) -> Result<Record, CliError> {
+    let speed = rpm * RPM;
+    if settle > 0.0 {
+        sim.step(settle, speed)?;
+    }
     let n = (length * SAMPLE_RATE).round() as usize;
     let mut ch: [Vec<f64>; 5] = Default::default();
     for _ in 0..n {
-        sim.step(1.0 / SAMPLE_RATE, p.initial_speed)?;
+        sim.step(1.0 / SAMPLE_RATE, speed)?;
         let o = sim.outputs();
         for (c, v) in ch.iter_mut().zip([o.disk2_x, o.disk2_y, o.journal_right_x, o.journal_right_y, o.rotor_angle]) {
             c.push(v);
@@ -119,40 +136,60 @@ pub fn checks(args: &Args) -> Result<Vec<Check>, CliError> {
         }
     }
 
-    // Steady states: every (model, speed, case) run in parallel.
+    // Steady states, every run in parallel. Faults off: each model from its
+    // static equilibrium. Both faults: the rubbing rotor may have more than
+    // one steady motion at a speed (which one a run reaches from rest
+    // depends on every detail of the transient), so the reduced core first
+    // settles from rest, and the reduced and full models at h and h/2 all
+    // continue from that state, settle again and record.
     let healthy: Vec<f64> = (1..=20).map(|i| 500.0 * i as f64).collect();
     let faulted = [3000.0, 4500.0, 8000.0];
-    let mut jobs = Vec::new();
-    for &rpm in &healthy {
-        let mut p = base;
-        Faults::None.apply(&mut p);
-        jobs.push(("healthy", rpm, p));
-    }
-    for &rpm in &faulted {
-        let mut p = base;
-        Faults::Both.apply(&mut p);
-        jobs.push(("faulted", rpm, p));
-        let mut half = p;
-        half.solver.time_step *= 0.5;
-        jobs.push(("half step", rpm, half));
-    }
     let pool = rayon::ThreadPoolBuilder::new().stack_size(256 << 20).build().map_err(|e| e.to_string())?;
     let (settle, length) = (args.settle, args.record);
-    let results: Vec<Result<(Record, Record), CliError>> = pool.install(|| {
-        jobs.par_iter()
-            .map(|&(_, rpm, p)| {
-                Ok((record(ModelKind::Reduced, p, rpm, settle, length)?, record(ModelKind::Full, p, rpm, settle, length)?))
+    let mut healthy_p = base;
+    Faults::None.apply(&mut healthy_p);
+    let mut faulted_p = base;
+    Faults::Both.apply(&mut faulted_p);
+    let (healthy_runs, faulted_runs) = pool.install(|| {
+        let healthy_runs: Vec<Result<(Record, Record), CliError>> = healthy
+            .par_iter()
+            .map(|&rpm| {
+                Ok((
+                    record(ModelKind::Reduced, healthy_p, rpm, settle, length)?,
+                    record(ModelKind::Full, healthy_p, rpm, settle, length)?,
+                ))
             })
-            .collect()
+            .collect();
+        let starts: Vec<Result<rotorbed_core::State, CliError>> =
+            faulted.par_iter().map(|&rpm| settled_state(faulted_p, rpm, 2.0 * settle)).collect();
+        let runs: Vec<(usize, ModelKind, f64)> = (0..faulted.len())
+            .flat_map(|i| {
+                [ModelKind::Reduced, ModelKind::Full].into_iter().flat_map(move |k| [(i, k, 1.0), (i, k, 0.5)])
+            })
+            .collect();
+        let faulted_runs: Vec<Result<Record, CliError>> = runs
+            .par_iter()
+            .map(|&(i, kind, step)| {
+                let start = starts[i].as_ref().map_err(|e| e.clone())?;
+                let mut p = faulted_p;
+                p.initial_speed = faulted[i] * RPM;
+                p.solver.time_step *= step;
+                let mut sim = AnySimulator::from_reduced_state(kind, p, start, &red)?;
+                record_from(&mut sim, faulted[i], settle, length)
+            })
+            .collect();
+        (healthy_runs, faulted_runs)
     });
-    let mut by_case = std::collections::HashMap::new();
-    for (job, result) in jobs.iter().zip(results) {
-        by_case.insert((job.0, job.1.to_bits()), result?);
+    let healthy_runs: Vec<(Record, Record)> = healthy_runs.into_iter().collect::<Result<_, _>>()?;
+    let mut faulted_runs = faulted_runs.into_iter();
+    let mut by_speed = Vec::new();
+    for _ in &faulted {
+        // (reduced h, reduced h/2, full h, full h/2), in the order of `runs`.
+        let mut next = || faulted_runs.next().expect("four runs per speed");
+        by_speed.push([next()?, next()?, next()?, next()?]);
     }
-    let get = |case: &'static str, rpm: f64| &by_case[&(case, rpm.to_bits())];
 
-    for &rpm in &healthy {
-        let (r, f) = get("healthy", rpm);
+    for (&rpm, (r, f)) in healthy.iter().zip(&healthy_runs) {
         let error = (0..4).map(|i| relative(r.one_x[i], f.one_x[i])).fold(0.0, f64::max);
         out.push(Check {
             target: "1X response, faults off",
@@ -163,8 +200,7 @@ pub fn checks(args: &Args) -> Result<Vec<Check>, CliError> {
             limit: 0.02,
         });
     }
-    for &rpm in &faulted {
-        let (r, f) = get("faulted", rpm);
+    for (&rpm, [r, rh, f, fh]) in faulted.iter().zip(&by_speed) {
         // Peaks below 1 % of the 1X peak are compared on that floor.
         let floor = 0.01 * f.disc2_peaks[1];
         for (i, name) in ["1/2X", "1X", "2X"].iter().enumerate() {
@@ -186,7 +222,6 @@ pub fn checks(args: &Args) -> Result<Vec<Check>, CliError> {
             error: (r.period as f64 - f.period as f64).abs(),
             limit: 0.0,
         });
-        let (rh, fh) = get("half step", rpm);
         for (model, whole, half) in [("reduced", r, rh), ("full", f, fh)] {
             out.push(Check {
                 target: "step halving, 1X",

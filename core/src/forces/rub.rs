@@ -81,18 +81,13 @@ impl Rub {
     /// with augmented-Lagrange multiplier `lambda` (N).
     pub fn force(&self, position: [f64; 2], velocity: [f64; 2], speed: f64, lambda: f64) -> RubForce {
         let contact = self.contact(position, lambda);
-        let Contact { normal_force, normal: n, .. } = contact;
-        if normal_force <= 0.0 {
-            return RubForce { tangent: ForceTangent::ZERO, contact };
-        }
-        let r = libm::hypot(position[0], position[1]);
-        let t = [-n[1], n[0]];
-        let slip = velocity[0] * t[0] + velocity[1] * t[1] + speed * self.disc_radius;
-        let root = libm::sqrt(slip * slip + SLIP_REGULARISATION * SLIP_REGULARISATION);
-        let s = slip / root;
-        let ds = SLIP_REGULARISATION * SLIP_REGULARISATION / (root * root * root);
+        let normal_force = contact.normal_force;
+        let frame = match self.frame(position, velocity, speed) {
+            Some(frame) if normal_force > 0.0 => frame,
+            _ => return RubForce { tangent: ForceTangent::ZERO, contact },
+        };
+        let Frame { r, n, t, s, ds, d: dir } = frame;
         let fric = self.friction;
-        let dir = [n[0] + fric * s * t[0], n[1] + fric * s * t[1]];
         let force = [-normal_force * dir[0], -normal_force * dir[1]];
 
         // dn/dr⃗ = (I − n nᵀ)/r, dt/dr⃗ = R₉₀ dn/dr⃗ with R₉₀ = [[0, −1], [1, 0]].
@@ -110,6 +105,79 @@ impl Rub {
             }
         }
         RubForce { tangent: ForceTangent { force, d_position, d_velocity }, contact }
+    }
+}
+
+/// The 2×2 block of `M⁻¹` at the disc's node: the velocity change per unit
+/// impulse (or acceleration per unit force), 1/kg.
+pub type Mobility = [[f64; 2]; 2];
+
+/// Geometry of the contact at `position` from the casing centre: unit
+/// normal `n`, tangent `t`, and the direction `d = n + f s t` of the
+/// contact force's reaction (the force on the disc is `−F_n d`).
+struct Frame {
+    r: f64,
+    n: [f64; 2],
+    t: [f64; 2],
+    /// Smoothed sign of the slip `s(v_t)` and its derivative `ds/dv_t`.
+    s: f64,
+    ds: f64,
+    d: [f64; 2],
+}
+
+fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+fn apply(m: &Mobility, v: [f64; 2]) -> [f64; 2] {
+    [m[0][0] * v[0] + m[0][1] * v[1], m[1][0] * v[0] + m[1][1] * v[1]]
+}
+
+impl Rub {
+    fn frame(&self, position: [f64; 2], velocity: [f64; 2], speed: f64) -> Option<Frame> {
+        let r = libm::hypot(position[0], position[1]);
+        if r.is_nan() || r <= 0.0 {
+            return None;
+        }
+        let n = [position[0] / r, position[1] / r];
+        let t = [-n[1], n[0]];
+        let slip = dot(velocity, t) + speed * self.disc_radius;
+        let root = libm::sqrt(slip * slip + SLIP_REGULARISATION * SLIP_REGULARISATION);
+        let s = slip / root;
+        let ds = SLIP_REGULARISATION * SLIP_REGULARISATION / (root * root * root);
+        let d = [n[0] + self.friction * s * t[0], n[1] + self.friction * s * t[1]];
+        Some(Frame { r, n, t, s, ds, d })
+    }
+
+    /// The force of a contact along `d` per unit of the disc's normal
+    /// response: `1/(nᵀ m d)`, kg, or `None` if the mobility does not push
+    /// the disc back along `n` (never for a positive-definite mass).
+    fn effective_mass(frame: &Frame, mobility: &Mobility) -> Option<f64> {
+        let n_m_d = dot(frame.n, apply(mobility, frame.d));
+        (n_m_d > 0.0).then(|| 1.0 / n_m_d)
+    }
+
+    /// The impulse on the disc, N·s, that leaves it with no normal velocity
+    /// relative to the casing, for a contact that carries load at the end
+    /// of a step: the velocity-level condition of a closed unilateral
+    /// contact, and Moreau's impact law with restitution `e = 0` (SPEC §4
+    /// leaves the impact law open; see `docs/model.md`). With the disc at
+    /// `position` (m, from the casing centre), moving at `velocity` (m/s),
+    /// the impulse `Π = −P d` acts along the contact force (normal part and
+    /// the friction it carries), with
+    ///
+    /// ```text
+    ///   nᵀ(v + m Π) = 0   ⇒   P = (nᵀv) / (nᵀ m d).
+    /// ```
+    ///
+    /// `P < 0` takes back the part of the step's contact impulse that the
+    /// trapezoidal rule turns into a rebound of the disc off a rigid wall.
+    /// Returns `Π` and `P`.
+    pub fn impulse(&self, position: [f64; 2], velocity: [f64; 2], speed: f64, mobility: &Mobility) -> ([f64; 2], f64) {
+        let Some(frame) = self.frame(position, velocity, speed) else { return ([0.0; 2], 0.0) };
+        let Some(m_eff) = Self::effective_mass(&frame, mobility) else { return ([0.0; 2], 0.0) };
+        let p = m_eff * dot(frame.n, velocity);
+        ([-p * frame.d[0], -p * frame.d[1]], p)
     }
 }
 
@@ -166,6 +234,37 @@ mod tests {
         assert!(RUB.force([0.0, 199.9e-6], [0.0, 0.0], 0.0, 5.0).contact.normal_force > 0.0);
     }
 
+    /// The impulse leaves no normal velocity for any positive-definite
+    /// mobility (here anisotropic and coupled), acts against the casing
+    /// normal with `f` times its size against the slip, and its size is the
+    /// one of a rigid plastic impact: `P = m_eff v_n` with the effective
+    /// mass `1/(nᵀ m d)`; for an isotropic mass `m` it is `m v_n`.
+    #[test]
+    fn impulse_stops_the_normal_motion_of_a_plastic_impact() {
+        let position = [150e-6, 140e-6];
+        let n = {
+            let r = libm::hypot(position[0], position[1]);
+            [position[0] / r, position[1] / r]
+        };
+        let t = [-n[1], n[0]];
+        let mobility = [[1.0 / 3.0, 0.05], [0.05, 1.0 / 2.5]];
+        for (velocity, speed) in [([0.04, 0.01], 300.0), ([0.04, 0.01], -300.0), ([-0.02, -0.03], 300.0)] {
+            let (pi, p) = RUB.impulse(position, velocity, speed, &mobility);
+            let after = [velocity[0] + dot(mobility[0], pi), velocity[1] + dot(mobility[1], pi)];
+            assert!(dot(n, after).abs() < 1e-15, "normal velocity after: {}", dot(n, after));
+            let vn = dot(n, velocity);
+            assert_eq!(p.signum(), vn.signum(), "P follows the normal velocity");
+            assert!((dot(pi, n) + p).abs() < 1e-15 * p.abs().max(1.0));
+            // Friction part: f P against the slip (dominated by Ω R_d).
+            assert!((dot(pi, t) + RUB.friction * p * speed.signum()).abs() < 1e-7 * p.abs());
+        }
+        let m = 2.0;
+        let iso = [[1.0 / m, 0.0], [0.0, 1.0 / m]];
+        let v = [0.03, 0.02];
+        let (_, p) = RUB.impulse(position, v, 300.0, &iso);
+        assert!((p - m * dot(n, v)).abs() < 1e-12, "{p} vs {}", m * dot(n, v));
+    }
+
     #[test]
     fn tangents_match_central_differences() {
         let pos = [120e-6, -170e-6];
@@ -189,8 +288,16 @@ mod tests {
                     let dv = (RUB.force(pos, v1, speed, 1.5).tangent.force[i]
                         - RUB.force(pos, v0, speed, 1.5).tangent.force[i])
                         / (2.0 * hv);
-                    assert!((dp - f.d_position[i][j]).abs() < 1e-4 * dp.abs().max(1e3), "dF{i}/dx{j} {dp} vs {}", f.d_position[i][j]);
-                    assert!((dv - f.d_velocity[i][j]).abs() < 1e-4 * dv.abs().max(1.0), "dF{i}/dv{j} {dv} vs {}", f.d_velocity[i][j]);
+                    assert!(
+                        (dp - f.d_position[i][j]).abs() < 1e-4 * dp.abs().max(1e3),
+                        "dF{i}/dx{j} {dp} vs {}",
+                        f.d_position[i][j]
+                    );
+                    assert!(
+                        (dv - f.d_velocity[i][j]).abs() < 1e-4 * dv.abs().max(1.0),
+                        "dF{i}/dv{j} {dv} vs {}",
+                        f.d_velocity[i][j]
+                    );
                 }
             }
         }

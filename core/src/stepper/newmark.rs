@@ -52,14 +52,7 @@ impl Newmark {
 
     fn coefficients(&self, h: f64) -> [f64; 6] {
         let (b, g) = (self.beta, self.gamma);
-        [
-            1.0 / (b * h * h),
-            g / (b * h),
-            1.0 / (b * h),
-            1.0 / (2.0 * b) - 1.0,
-            g / b - 1.0,
-            h * (g / (2.0 * b) - 1.0),
-        ]
+        [1.0 / (b * h * h), g / (b * h), 1.0 / (b * h), 1.0 / (2.0 * b) - 1.0, g / b - 1.0, h * (g / (2.0 * b) - 1.0)]
     }
 }
 
@@ -111,15 +104,21 @@ pub trait NonlinearLoad<const NL: usize> {
     /// (rad/s) and augmented-Lagrange multiplier `lambda`.
     fn evaluate(&self, q: &SVector<f64, NL>, w: &SVector<f64, NL>, speed: f64, lambda: f64) -> NonlinearForce<NL>;
 
-    /// Given the converged positions `q` for multiplier `lambda` and the
-    /// step's compliance `∂q/∂f_nl` (computed only if asked for), return
-    /// `Some(new λ)` when the constraint is not yet met, `None` when it is.
+    /// Given the converged positions `q` of pass `pass` (1, 2, …) for
+    /// multiplier `lambda` and the step's compliance `∂q/∂f_nl` (computed
+    /// only if asked for), return `Some(new λ)` when the constraint is not
+    /// yet met, `None` when it is. Loads without a multiplier keep the
+    /// default, `None`.
     fn update_multiplier(
         &self,
         q: &SVector<f64, NL>,
         lambda: f64,
+        pass: u32,
         compliance: impl FnOnce() -> SMatrix<f64, NL, NL>,
-    ) -> Option<f64>;
+    ) -> Option<f64> {
+        let _ = (q, lambda, pass, compliance);
+        None
+    }
 }
 
 /// The factorised step operator `J` and the speed-dependent damping for one
@@ -178,7 +177,13 @@ pub const MULTIPLIER_MAX_PASSES: u32 = 20;
 
 impl<const N: usize, const NL: usize> StepOperator<N, NL> {
     /// Builds `J = a₀M + a₁(C + ΩG) + K + Ω̇G` and factorises it.
-    pub fn new(dynamics: &LinearDynamics<N>, scheme: Newmark, h: f64, speed: f64, accel: f64) -> Result<Self, NewmarkError> {
+    pub fn new(
+        dynamics: &LinearDynamics<N>,
+        scheme: Newmark,
+        h: f64,
+        speed: f64,
+        accel: f64,
+    ) -> Result<Self, NewmarkError> {
         let [a0, a1, ..] = scheme.coefficients(h);
         let damping = dynamics.damping + dynamics.gyroscopic * speed;
         let operator = dynamics.mass * a0 + damping * a1 + dynamics.stiffness + dynamics.gyroscopic * accel;
@@ -242,7 +247,7 @@ impl Newmark {
             stats.multiplier_passes += 1;
             let (force, jacobian) = self.newton(load, &s, &q0, &mut q, &velocity_of, a1, speed, *lambda, &mut stats)?;
             let compliance = || Lu::new(jacobian).map_or(SMatrix::zeros(), |j| j.inverse() * s);
-            match load.update_multiplier(&q, *lambda, compliance) {
+            match load.update_multiplier(&q, *lambda, stats.multiplier_passes, compliance) {
                 None => break force,
                 Some(_) if stats.multiplier_passes >= MULTIPLIER_MAX_PASSES => {
                     return Err(NewmarkError::MultiplierDiverged)
