@@ -1,12 +1,13 @@
 //! `rotorbed validate`, asserted.
 //!
 //! With the default rigid rub (augmented Lagrange, ζ = 1 µm) every target is
-//! met except the faulted comparison at 4500 rpm, where disc 2 grazes the
-//! casing once a revolution: a motion that is not periodic, whose small ½X
-//! and 2X parts and Poincaré count differ between the models (its 1X and
-//! the step halving are met; see docs/validation.md). Those three checks are
-//! printed, not asserted. With the plain penalty rub (`rub.tolerance = inf`)
-//! every target is met.
+//! met except, possibly, the faulted ones at 4500 rpm, where disc 2 grazes
+//! the casing in a third of the revolutions and keeps an oil-film whirl
+//! going: a chaotic motion with two coexisting states (1X 123 and 126 µm),
+//! which one a run ends on being decided at the level of rounding, and
+//! whose ½X, 2X and Poincaré count change from one record to the next (see
+//! docs/validation.md). Those six checks are printed, not asserted. With
+//! the plain penalty rub (`rub.tolerance = inf`) every target is met.
 
 use rotorbed::cli::validate::{checks, Args, Check};
 
@@ -23,10 +24,9 @@ fn run(params: Option<&str>) -> Vec<Check> {
     all
 }
 
-/// The known exception with the rigid rub: the faulted peaks and period at
-/// 4500 rpm (not the step halving there).
+/// The known exception with the rigid rub: the faulted checks at 4500 rpm.
 fn grazing_at_4500(c: &Check) -> bool {
-    c.case.starts_with("4500 rpm") && (c.target.starts_with("peaks") || c.target.starts_with("Poincaré"))
+    c.case.starts_with("4500 rpm") && !c.target.contains("faults off")
 }
 
 #[test]

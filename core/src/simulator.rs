@@ -341,11 +341,14 @@ pub struct Simulator<const N: usize = N_DOF> {
     scheme: Newmark,
     state: State<N>,
     operator: Option<StepOperator<N, N_NONLINEAR>>,
-    /// `M` factorised (accelerations from the equations of motion).
-    mass_lu: Lu<N>,
-    /// `M⁻¹E`: the velocity change of every coordinate per unit impulse on
-    /// node 19 in x and y, 1/kg (for the rub's impact law).
-    rub_mobility: SMatrix<f64, N, 2>,
+    /// `M⁻¹P`: the acceleration of every coordinate per unit force on each
+    /// nonlinear coordinate, 1/kg. Its columns at node 19 are `M⁻¹E`, the
+    /// velocity change per unit impulse there (the rub's impact law).
+    nonlinear_mobility: SMatrix<f64, N, N_NONLINEAR>,
+    /// `M⁻¹CM⁻¹E` and `M⁻¹GM⁻¹E`: the change of acceleration through
+    /// damping and gyroscopic forces per unit impulse at node 19 (the
+    /// latter per rad/s of speed).
+    impulse_damping: [SMatrix<f64, N, 2>; 2],
     last_stats: StepStats,
 }
 
@@ -419,14 +422,20 @@ impl<const N: usize> Simulator<N> {
             scheme: Newmark { beta: params.solver.beta, gamma: params.solver.gamma },
             state: State::at_rest(params.initial_speed),
             operator: None,
-            mass_lu: Lu::new(dynamics.mass).ok_or(BuildError::SingularMass)?,
-            rub_mobility: SMatrix::zeros(),
+            nonlinear_mobility: SMatrix::zeros(),
+            impulse_damping: [SMatrix::zeros(); 2],
             last_stats: StepStats::default(),
         };
-        for k in 0..2 {
+        let mass = Lu::new(dynamics.mass).ok_or(BuildError::SingularMass)?;
+        for j in 0..N_NONLINEAR {
             let mut e = SVector::<f64, N>::zeros();
-            e[RUB_NODE + k] = 1.0;
-            sim.rub_mobility.set_column(k, &sim.mass_lu.solve(&e));
+            e[j] = 1.0;
+            sim.nonlinear_mobility.set_column(j, &mass.solve(&e));
+        }
+        for k in 0..2 {
+            let m_e = sim.nonlinear_mobility.column(RUB_NODE + k).into_owned();
+            sim.impulse_damping[0].set_column(k, &mass.solve(&(dynamics.damping * m_e)));
+            sim.impulse_damping[1].set_column(k, &mass.solve(&(dynamics.gyroscopic * m_e)));
         }
         // The casing is centred once, on the healthy rotor's equilibrium.
         let mut start = SVector::zeros();
@@ -446,7 +455,7 @@ impl<const N: usize> Simulator<N> {
         // Start from the healthy equilibrium: the disc is then inside the casing.
         let u = sim.static_equilibrium(speed, start).ok_or(BuildError::NoEquilibrium(speed))?;
         sim.state.kinematics.displacement = u;
-        sim.state.kinematics.acceleration = sim.acceleration(&sim.load, &sim.state.kinematics, speed, 0.0, 0.0, 0.0);
+        sim.state.kinematics.acceleration = sim.acceleration(&mass, &sim.state.kinematics, speed);
         Ok(sim)
     }
 
@@ -514,28 +523,19 @@ impl<const N: usize> Simulator<N> {
         f
     }
 
-    /// Acceleration that satisfies the equations of motion at `k` under
-    /// `load`.
-    fn acceleration(
-        &self,
-        load: &RotorLoad,
-        k: &Kinematics<N>,
-        speed: f64,
-        accel: f64,
-        phi: f64,
-        lambda: f64,
-    ) -> SVector<f64, N> {
+    /// Acceleration that satisfies the equations of motion at `k`, at
+    /// constant `speed`, rotor angle 0 and `λ = 0`, with `mass` the
+    /// factorised `M` (the start of a run).
+    fn acceleration(&self, mass: &Lu<N>, k: &Kinematics<N>, speed: f64) -> SVector<f64, N> {
         let d = &self.dynamics;
         let q: NlVector = k.displacement.fixed_rows::<N_NONLINEAR>(0).into_owned();
         let w: NlVector = k.velocity.fixed_rows::<N_NONLINEAR>(0).into_owned();
-        let mut rhs = self.external_load(phi, speed, accel)
-            - (d.damping + d.gyroscopic * speed) * k.velocity
-            - (d.stiffness + d.gyroscopic * accel) * k.displacement;
-        let f = load.evaluate(&q, &w, speed, lambda).force;
+        let mut rhs = self.external_load(0.0, speed, 0.0) - (d.damping + d.gyroscopic * speed) * k.velocity - d.stiffness * k.displacement;
+        let f = self.load.evaluate(&q, &w, speed, 0.0).force;
         for i in 0..N_NONLINEAR {
             rhs[i] += f[i];
         }
-        self.mass_lu.solve(&rhs)
+        mass.solve(&rhs)
     }
 
     /// Static equilibrium `K u = f_weight + f_nl(u, 0)` at `speed` with the
@@ -632,7 +632,7 @@ impl<const N: usize> Simulator<N> {
                 .map_err(|cause| StepError::Solver { time: s.time + h, cause })?;
             self.last_stats.accumulate(stats);
             let mut next = next;
-            let contact_force = self.close_contact(&mut next, h, speed_k, accel, phi, lambda);
+            let contact_force = self.close_contact(&mut next, h, speed_k, lambda);
             s = State {
                 kinematics: next,
                 contact_force,
@@ -658,13 +658,18 @@ impl<const N: usize> Simulator<N> {
     /// within the step, and carry the step's impact force into the next
     /// step's acceleration. So while the contact carries load at the end of
     /// a step:
-    /// 1. the impulse of [`Rub::impulse`] on node 19 stops the disc's normal
-    ///    motion (velocity-level contact, plastic impact), changing every
-    ///    coordinate's velocity by `M⁻¹E Π`;
-    /// 2. the acceleration is that of the equations of motion with the
-    ///    contact force of a persisting contact ([`Rub::persistent_force`]),
-    ///    not the step's impulsive one.
-    fn close_contact(&self, k: &mut Kinematics<N>, h: f64, speed: f64, accel: f64, phi: f64, lambda: f64) -> f64 {
+    /// 1. the impulse `Π` of [`Rub::impulse`] on node 19 stops the disc's
+    ///    normal motion (velocity-level contact, plastic impact), changing
+    ///    every coordinate's velocity by `Δv = M⁻¹E Π`;
+    /// 2. the acceleration kept for the next step is that of the equations
+    ///    of motion without the rub force, at the new velocity:
+    ///    `Δa = M⁻¹(P Δf_nl − (C + ΩG) Δv)`, with `Δf_nl` the change of the
+    ///    nonlinear forces (rub removed, films at the new velocity).
+    ///
+    /// The step delivered `h F_n / 2` of the contact force (the trapezoidal
+    /// rule's share of the end of the step) and the impulse `P`, so the
+    /// mean normal force over the step is `F_n/2 + P/h`.
+    fn close_contact(&self, k: &mut Kinematics<N>, h: f64, speed: f64, lambda: f64) -> f64 {
         let Some(rub) = self.load.rub.as_ref() else { return 0.0 };
         let c = self.load.casing_centre;
         let node = |v: &SVector<f64, N>| [v[RUB_NODE], v[RUB_NODE + 1]];
@@ -674,12 +679,17 @@ impl<const N: usize> Simulator<N> {
         if self.load.rub_tolerance.is_infinite() || touching <= 0.0 {
             return touching;
         }
-        let m = &self.rub_mobility;
+        let m = self.nonlinear_mobility.fixed_columns::<2>(RUB_NODE);
         let mobility = [[m[(RUB_NODE, 0)], m[(RUB_NODE, 1)]], [m[(RUB_NODE + 1, 0)], m[(RUB_NODE + 1, 1)]]];
         let (impulse, p) = rub.impulse(position, node(&k.velocity), speed, &mobility);
-        k.velocity += m * SVector::<f64, 2>::from(impulse);
+        let impulse = SVector::<f64, 2>::from(impulse);
+        let q: NlVector = k.displacement.fixed_rows::<N_NONLINEAR>(0).into_owned();
+        let before = self.load.evaluate(&q, &k.velocity.fixed_rows::<N_NONLINEAR>(0).into_owned(), speed, lambda).force;
+        k.velocity += m * impulse;
         let free = RotorLoad { rub: None, ..self.load };
-        k.acceleration = self.acceleration(&free, k, speed, accel, phi, 0.0);
+        let after = free.evaluate(&q, &k.velocity.fixed_rows::<N_NONLINEAR>(0).into_owned(), speed, 0.0).force;
+        let [damping, gyroscopic] = &self.impulse_damping;
+        k.acceleration += self.nonlinear_mobility * (after - before) - (damping + gyroscopic * speed) * impulse;
         0.5 * touching + p / h
     }
 
