@@ -455,6 +455,10 @@ impl<const N: usize> Simulator<N> {
         // Start from the healthy equilibrium: the disc is then inside the casing.
         let u = sim.static_equilibrium(speed, start).ok_or(BuildError::NoEquilibrium(speed))?;
         sim.state.kinematics.displacement = u;
+        // The equilibrium holds the rub (if touching) with the penalty law.
+        if let Some(rub) = &sim.load.rub {
+            sim.state.contact_force = rub.contact([u[RUB_NODE] - centre[0], u[RUB_NODE + 1] - centre[1]], 0.0).normal_force;
+        }
         sim.state.kinematics.acceleration = sim.acceleration(&mass, &sim.state.kinematics, speed);
         Ok(sim)
     }

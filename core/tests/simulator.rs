@@ -171,6 +171,30 @@ fn rub_contact_is_plastic_and_its_force_independent_of_the_step() {
     assert!((whole - half).abs() < 0.01 * whole, "{whole} N at h vs {half} N at h/2");
 }
 
+/// A rotor at rest with the casing centred on the bearing axis lies on the
+/// casing (its static sag exceeds c_r, SPEC §4). The rigid rub, stepped in
+/// time, settles to the casing's static reaction, which an independent
+/// route gives: the static-equilibrium solver with a stiff penalty casing
+/// (k_r = 1e9 N/m, ζ = ∞; its 19 nm of penetration changes the reaction by
+/// ~1e-6). A `rub.normal_force` that reported the step's multiplier rather
+/// than the mean force (`λ = 2F` in sustained contact) would be 2× off.
+#[test]
+fn rotor_at_rest_on_the_casing_carries_the_static_reaction() {
+    let mut p = Parameters::default();
+    p.rub.casing_auto = false;
+    p.rub.casing_centre = [0.0, 0.0];
+    let mut stiff = p;
+    stiff.rub.stiffness = 1e9;
+    stiff.rub.tolerance = f64::INFINITY;
+    let reaction = Simulator::new(stiff).unwrap().outputs().rub_normal_force;
+    let mut sim = Simulator::new(p).unwrap();
+    sim.step(1.0, 0.0).unwrap();
+    let o = sim.outputs();
+    println!("at rest on the casing: {} N stepped, {reaction} N static", o.rub_normal_force);
+    assert!(reaction > 1.0 && o.rub_contact);
+    assert!((o.rub_normal_force - reaction).abs() < 1e-5 * reaction, "{} N vs {reaction} N", o.rub_normal_force);
+}
+
 /// The static equilibrium balances the weight: the vertical oil-film forces
 /// of both bearings carry the whole rotor (shaft mass from the element
 /// matrices, independent of the reduction) at 3000 rpm with faults off.
