@@ -520,10 +520,14 @@ pub fn waterfall(path: &Path, title: &str, speeds_rpm: &[f64], freqs_hz: &[f64],
             ly = f_hi * 60.0 / k;
         }
         if lx >= f_lo && ly >= s_lo {
+            // Right of the line's end, where the line (rising to the right)
+            // is not; left of it at the right edge.
             let pos = ctx.backend_coord(&(lx, ly));
+            let right_edge = ctx.backend_coord(&(f_hi, ly)).0;
+            let x = if pos.0 + 40 < right_edge { pos.0 + 8 } else { pos.0 - 36 };
             main.draw(&Text::new(
                 name.to_string(),
-                (pos.0 - 28, pos.1 + 6),
+                (x, pos.1 + 6),
                 (FONT, LABEL_SIZE).into_font().color(&WHITE),
             ))
             .map_err(err(path))?;
