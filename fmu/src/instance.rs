@@ -7,11 +7,11 @@
 use std::ffi::{CStr, CString};
 
 use fmi_sys::fmi2::{
-    fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi2Status_fmi2Error as ERROR, fmi2Status_fmi2OK as OK,
-    fmi2Status_fmi2Warning as WARNING,
+    fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi2Status_fmi2Discard as DISCARD,
+    fmi2Status_fmi2Error as ERROR, fmi2Status_fmi2OK as OK, fmi2Status_fmi2Warning as WARNING,
 };
 use rotorbed_core::params::{BOOLEAN_PARAMETERS, REAL_PARAMETERS};
-use rotorbed_core::{Parameters, Simulator, State};
+use rotorbed_core::{Parameters, Simulator, State, StepError};
 
 use crate::variables::{bool_var, real_var, BoolVar, RealVar, LOG_CATEGORIES, REAL_OUTPUTS};
 
@@ -25,13 +25,15 @@ pub enum Category {
     Events = 0,
     /// Warnings.
     Warning = 1,
+    /// Steps the solver could not complete.
+    Discard = 2,
     /// Errors.
-    Error = 2,
+    Error = 3,
     /// Fatal errors.
     #[allow(dead_code)]
-    Fatal = 3,
+    Fatal = 4,
     /// Everything.
-    All = 4,
+    All = 5,
 }
 
 /// The FMI 2.0 Co-Simulation states this FMU distinguishes.
@@ -211,10 +213,10 @@ impl Instance {
         self.mode
     }
 
-    /// Sends a message to the master's logger: errors always, other
-    /// messages when their category (or `logAll`) is on.
+    /// Sends a message to the master's logger: discards and errors always,
+    /// other messages when their category (or `logAll`) is on.
     pub fn log(&self, status: fmi2Status, category: Category, message: &str) {
-        let on = status >= ERROR || self.categories[category as usize] || self.categories[Category::All as usize];
+        let on = status >= DISCARD || self.categories[category as usize] || self.categories[Category::All as usize];
         let Some(callback) = self.logger.callback else { return };
         if !on {
             return;
@@ -351,8 +353,23 @@ impl Instance {
         }
         let speed = self.speed_input;
         let sim = self.sim.as_mut().ok_or("no simulator (internal)")?;
-        sim.step(h, speed).map_err(|e| e.to_string())?;
-        Ok(OK)
+        match sim.step(h, speed) {
+            Ok(()) => Ok(OK),
+            // The core keeps its state on a failed step, so the master may
+            // retry from here (fmi2Discard), e.g. with a smaller step.
+            Err(e @ StepError::Solver { .. }) => {
+                self.log(
+                    DISCARD,
+                    Category::Discard,
+                    &format!(
+                        "fmi2DoStep: {e}; the state is kept at t = {now} s: retry with a smaller communication \
+                         step or a smaller change of speed"
+                    ),
+                );
+                Ok(DISCARD)
+            }
+            Err(e) => Err(e.to_string()),
+        }
     }
 
     fn settable(&self, what: RealOrBool, name: &str) -> Res {

@@ -34,7 +34,8 @@ def test_interface_is_spec_section_8():
     cs = md.coSimulation
     assert cs.canHandleVariableCommunicationStepSize and cs.canGetAndSetFMUstate and cs.canSerializeFMUstate
     assert float(md.defaultExperiment.stopTime) == 10.0
-    assert [c.name for c in md.logCategories] == ["logEvents", "logStatusWarning", "logStatusError", "logStatusFatal", "logAll"]
+    assert [c.name for c in md.logCategories] == [
+        "logEvents", "logStatusWarning", "logStatusDiscard", "logStatusError", "logStatusFatal", "logAll"]
     # Every parameter of the core's table (25 Real, 3 Boolean) is there.
     assert sum(1 for x in md.modelVariables if x.causality == "parameter") == 28
 

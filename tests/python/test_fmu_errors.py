@@ -6,7 +6,7 @@ import math
 
 import pytest
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import fmi2Error
+from fmpy.fmi2 import fmi2Discard, fmi2Error, fmi2LastSuccessfulTime, fmi2Terminated
 
 from rotorbed_fmu import REAL_OUTPUTS, RPM, Slave, model_description, vr
 
@@ -191,3 +191,31 @@ def test_initial_outputs_in_initialization_mode(slave):
     x = f.getReal([vr(n) for n in REAL_OUTPUTS])
     f.exitInitializationMode()
     assert x == f.getReal([vr(n) for n in REAL_OUTPUTS])
+
+
+def test_solver_failure_discards_the_step_and_keeps_the_state(slave):
+    """A speed change the solver cannot follow (1000 rpm to 1e6 rad/s in
+    1 ms) gives fmi2Discard, not fmi2Error, with the reason logged under
+    logStatusDiscard; time, outputs and state stay as they were, so the
+    master may retry: the next step continues bit for bit as if the failed
+    one had never been asked for."""
+    slave.initialize()
+    before = slave.step(1e-3, 1000 * RPM)
+    t = slave.time
+    slave.fmu.setReal([vr("speed")], [1e6])
+    with pytest.raises(FMICallException) as e:
+        slave.fmu.doStep(t, 1e-3)
+    assert e.value.status == fmi2Discard
+    discards = [(c, m) for s, c, m in slave.log if s == fmi2Discard]
+    assert len(discards) == 1, slave.log
+    assert discards[0][0] == "logStatusDiscard" and "solver failed" in discards[0][1], discards
+    assert slave.errors() == []
+    assert slave.fmu.getRealStatus(fmi2LastSuccessfulTime) == t
+    assert not slave.fmu.getBooleanStatus(fmi2Terminated)
+    assert slave.outputs() == before
+    after = slave.step(1e-3, 1000 * RPM)
+    ref = Slave().initialize()
+    ref.step(1e-3, 1000 * RPM)
+    expected = ref.step(1e-3, 1000 * RPM)
+    ref.free()
+    assert after == expected

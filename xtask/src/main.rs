@@ -163,7 +163,9 @@ so the angular acceleration is constant in a step and the rotor angle is exact.<
 state continues bit for bit, also in another process), several instances per process and
 instances on different threads are supported. Interpolation of inputs, output derivatives and
 directional derivatives are not (those functions return <code>fmi2Error</code> and log why).</li>
-<li>Errors are always passed to the logger; other messages when their category is on
+<li>A step the solver cannot complete returns <code>fmi2Discard</code> and keeps the state, so a
+master may retry it with a smaller step; bad arguments and values return <code>fmi2Error</code>.</li>
+<li>Discards and errors are always passed to the logger; other messages when their category is on
 (<code>loggingOn</code> at instantiation, <code>fmi2SetDebugLogging</code>).</li>
 </ul>
 <h2>Log categories</h2>
