@@ -457,7 +457,8 @@ impl<const N: usize> Simulator<N> {
         sim.state.kinematics.displacement = u;
         // The equilibrium holds the rub (if touching) with the penalty law.
         if let Some(rub) = &sim.load.rub {
-            sim.state.contact_force = rub.contact([u[RUB_NODE] - centre[0], u[RUB_NODE + 1] - centre[1]], 0.0).normal_force;
+            sim.state.contact_force =
+                rub.contact([u[RUB_NODE] - centre[0], u[RUB_NODE + 1] - centre[1]], 0.0).normal_force;
         }
         sim.state.kinematics.acceleration = sim.acceleration(&mass, &sim.state.kinematics, speed);
         Ok(sim)
@@ -534,7 +535,9 @@ impl<const N: usize> Simulator<N> {
         let d = &self.dynamics;
         let q: NlVector = k.displacement.fixed_rows::<N_NONLINEAR>(0).into_owned();
         let w: NlVector = k.velocity.fixed_rows::<N_NONLINEAR>(0).into_owned();
-        let mut rhs = self.external_load(0.0, speed, 0.0) - (d.damping + d.gyroscopic * speed) * k.velocity - d.stiffness * k.displacement;
+        let mut rhs = self.external_load(0.0, speed, 0.0)
+            - (d.damping + d.gyroscopic * speed) * k.velocity
+            - d.stiffness * k.displacement;
         let f = self.load.evaluate(&q, &w, speed, 0.0).force;
         for i in 0..N_NONLINEAR {
             rhs[i] += f[i];
@@ -667,12 +670,12 @@ impl<const N: usize> Simulator<N> {
     ///    every coordinate's velocity by `Δv = M⁻¹E Π`;
     /// 2. the acceleration kept for the next step is that of the equations
     ///    of motion without the rub force, at the new velocity:
-    ///    `Δa = M⁻¹(P Δf_nl − (C + ΩG) Δv)`, with `Δf_nl` the change of the
-    ///    nonlinear forces (rub removed, films at the new velocity).
+    ///    `Δa = M⁻¹([I; 0] Δf_nl − (C + ΩG) Δv)`, with `Δf_nl` the change of
+    ///    the nonlinear forces (rub removed, films at the new velocity).
     ///
     /// The step delivered `h F_n / 2` of the contact force (the trapezoidal
-    /// rule's share of the end of the step) and the impulse `P`, so the
-    /// mean normal force over the step is `F_n/2 + P/h`.
+    /// rule's share of the end of the step) and the impulse's normal part
+    /// `P`, so the mean normal force over the step is `F_n/2 + P/h`.
     fn close_contact(&self, k: &mut Kinematics<N>, h: f64, speed: f64, lambda: f64) -> f64 {
         let Some(rub) = self.load.rub.as_ref() else { return 0.0 };
         let c = self.load.casing_centre;

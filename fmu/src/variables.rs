@@ -108,7 +108,10 @@ pub fn bool_var(vr: u32) -> Option<BoolVar> {
 pub const LOG_CATEGORIES: [(&str, &str); 6] = [
     ("logEvents", "Calls and mode changes (fmi2Instantiate, fmi2ExitInitializationMode, ...)"),
     ("logStatusWarning", "Messages with status fmi2Warning"),
-    ("logStatusDiscard", "Messages with status fmi2Discard: a step the solver could not complete, state kept (always reported)"),
+    (
+        "logStatusDiscard",
+        "Messages with status fmi2Discard: a step the solver could not complete, state kept (always reported)",
+    ),
     ("logStatusError", "Messages with status fmi2Error (always reported)"),
     ("logStatusFatal", "Messages with status fmi2Fatal (always reported)"),
     ("logAll", "Every message"),
