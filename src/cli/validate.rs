@@ -16,7 +16,10 @@ use crate::study::{self, LinearRotor};
 /// Options of `rotorbed validate`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct Args {
-    /// Settling time before each steady-state record, s.
+    /// Settling time before each steady-state record, s. With both faults the
+    /// reduced core first settles twice this from rest; the reduced and full
+    /// runs at h and h/2 then continue from that one state and settle this
+    /// long again (a rubbing rotor can have several steady motions).
     #[arg(long, default_value_t = 2.0)]
     pub settle: f64,
     /// Length of each steady-state record, s (3.2 kHz sampling).
