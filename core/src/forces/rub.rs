@@ -25,6 +25,11 @@
 //! is dropped here. `s` is the sign function smoothed over `v_ε`
 //! ([`SLIP_REGULARISATION`]), so that Newton's method sees a continuous law
 //! when the slip speed passes zero.
+//!
+//! With a converged multiplier the casing is rigid, and an impact on it
+//! needs a law of its own: [`Rub::impulse`] is the plastic one (restitution
+//! 0) that the simulator applies at the end of every step in which the
+//! contact carries load.
 
 use super::ForceTangent;
 
@@ -149,9 +154,10 @@ impl Rub {
         Some(Frame { r, n, t, s, ds, d })
     }
 
-    /// The force of a contact along `d` per unit of the disc's normal
-    /// response: `1/(nᵀ m d)`, kg, or `None` if the mobility does not push
-    /// the disc back along `n` (never for a positive-definite mass).
+    /// The effective mass of the contact, `1/(nᵀ m d)`, kg: the impulse
+    /// along `d` per unit change of the disc's normal velocity. `None` if an
+    /// impulse along `−d` would not slow the disc along `n` (not for the
+    /// rotor's nearly isotropic mobility at node 19).
     fn effective_mass(frame: &Frame, mobility: &Mobility) -> Option<f64> {
         let n_m_d = dot(frame.n, apply(mobility, frame.d));
         (n_m_d > 0.0).then(|| 1.0 / n_m_d)
