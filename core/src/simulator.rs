@@ -242,10 +242,11 @@ impl NonlinearLoad<N_NONLINEAR> for RotorLoad {
     /// Augmented-Lagrange update of the rub multiplier. The paper's
     /// `λ += k_r δ` cuts the penetration per pass only by `k_r/(k_r + k_eff)`
     /// (`k_eff ~ m/(βh²) ≫ k_r`). Here the update stiffness is the contact's
-    /// true one in this step, `1/(nᵀ C (n + f s t))` with `C = ∂q/∂f` the
-    /// step's compliance at node 19 (the Schur complement of the step's
-    /// Jacobian, contact spring included): a Newton step on `δ(λ) = 0`, so
-    /// one or two passes meet the tolerance `ζ`.
+    /// true one in this step, `1/(nᵀ C n)` with `C = ∂q/∂f` the step's
+    /// compliance at node 19 (the Schur complement of the step's Jacobian,
+    /// contact spring included): a Newton step on `δ(λ) = 0`, so the pass
+    /// after one update meets the tolerance `ζ` (a loaded step takes two
+    /// passes; measured at most 2 at 3000, 4500 and 8000 rpm).
     fn update_multiplier(
         &self,
         q: &NlVector,
