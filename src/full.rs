@@ -60,32 +60,43 @@ impl Default for FullShaft {
 
 /// Coordinates of the full-order simulator: shaft (100) + pedestal (2).
 pub const N_FULL: usize = rotorbed_core::geometry::N_FULL_DOF;
+/// Coordinate pairs of the full-order shaft: each node's `(x, y)` and
+/// `(θy, −θx)` (the same DOF in the two planes through the axis).
+pub const H_FULL: usize = N_SHAFT_DOF / 2;
+/// The full-order simulator.
+pub type FullSimulator = rotorbed_core::Simulator<N_FULL, H_FULL>;
 
-/// The full-model DOF (see [`rotorbed_core::geometry`]) of each coordinate of
-/// the full-order simulator, in the layout the simulator expects: the eight
-/// nonlinear coordinates first (left journal, right journal, node 19,
-/// pedestal; x then y), then every other shaft DOF in node order.
-pub fn simulator_order() -> Vec<usize> {
+/// The full-model DOF of each coordinate of the full-order simulator and
+/// the sign it enters with, in the layout the simulator expects: pairs of
+/// coordinates, one in each plane (`x` and `y` of a node, `θy` and `−θx`:
+/// with `θy ≈ dx/dz` and `θx ≈ −dy/dz` these are the same DOF in the x–z
+/// and the y–z plane), the nonlinear coordinates' pairs first (left
+/// journal, right journal, node 19, pedestal), then every other shaft pair
+/// in node order.
+pub fn simulator_order() -> Vec<(usize, f64)> {
     use rotorbed_core::geometry::{PEDESTAL_X, PEDESTAL_Y};
-    let first = [
-        shaft_dof(1, NodeDof::X),
-        shaft_dof(1, NodeDof::Y),
-        shaft_dof(25, NodeDof::X),
-        shaft_dof(25, NodeDof::Y),
-        shaft_dof(19, NodeDof::X),
-        shaft_dof(19, NodeDof::Y),
-        PEDESTAL_X,
-        PEDESTAL_Y,
-    ];
-    first.iter().copied().chain((0..N_SHAFT_DOF).filter(|d| !first.contains(d))).collect()
+    let translation = |n| [(shaft_dof(n, NodeDof::X), 1.0), (shaft_dof(n, NodeDof::Y), 1.0)];
+    let mut order: Vec<(usize, f64)> = [1, 25, 19].into_iter().flat_map(translation).collect();
+    order.extend([(PEDESTAL_X, 1.0), (PEDESTAL_Y, 1.0)]);
+    for n in 1..=N_SHAFT_DOF / 4 {
+        if ![1, 25, 19].contains(&n) {
+            order.extend(translation(n));
+        }
+        order.extend([(shaft_dof(n, NodeDof::ThetaY), 1.0), (shaft_dof(n, NodeDof::ThetaX), -1.0)]);
+    }
+    order
 }
 
 impl FullShaft {
-    /// The full-order model in the simulator's layout (boxed: its three
-    /// 102 × 102 matrices are 250 kB).
-    pub fn rotor_model(&self) -> Box<rotorbed_core::RotorModel<N_FULL>> {
+    /// The full-order model in the simulator's layout, as one plane's
+    /// matrices (checked: the other plane's are the same, to 1e-12 of the
+    /// largest entry).
+    pub fn rotor_model(&self) -> Box<rotorbed_core::RotorModel<H_FULL>> {
         let order = simulator_order();
-        let pos = |dof: usize| order.iter().position(|&d| d == dof).expect("every DOF is placed");
+        let pos = |dof: usize| 2 * (order.iter().position(|&(d, _)| d == dof).expect("every DOF is placed") / 2);
+        // The shaft's pairs: every pair but the pedestal's (pair 3).
+        let pairs: Vec<[(usize, f64); 2]> =
+            order.chunks(2).enumerate().filter(|(p, _)| *p != 3).map(|(_, c)| [c[0], c[1]]).collect();
         let mut model = Box::new(rotorbed_core::RotorModel {
             mass: nalgebra::SMatrix::zeros(),
             stiffness: nalgebra::SMatrix::zeros(),
@@ -95,21 +106,31 @@ impl FullShaft {
             disc1: [pos(shaft_dof(7, NodeDof::X)), pos(shaft_dof(8, NodeDof::X))],
             disc2: [pos(shaft_dof(18, NodeDof::X)), pos(shaft_dof(19, NodeDof::X))],
         });
-        for (r, &i) in order.iter().enumerate() {
-            if i >= N_SHAFT_DOF {
-                continue;
-            }
-            model.weight_per_g[r] = self.weight_per_g[i];
-            for (c, &j) in order.iter().enumerate() {
-                if j < N_SHAFT_DOF {
-                    model.mass[(r, c)] = self.mass[(i, j)];
-                    model.stiffness[(r, c)] = self.stiffness[(i, j)];
-                    model.gyroscopic[(r, c)] = self.gyroscopic[(i, j)];
+        let scale = self.stiffness.amax().max(self.mass.amax()).max(self.gyroscopic.amax());
+        let same = |a: f64, b: f64, what: &str| assert!((a - b).abs() <= 1e-12 * scale, "{what}: {a} vs {b}");
+        for (p, [(xp, _), (yp, sp)]) in pairs.iter().copied().enumerate() {
+            model.weight_per_g[p] = sp * self.weight_per_g[yp];
+            same(self.weight_per_g[xp], 0.0, "horizontal weight");
+            for (q, [(xq, _), (yq, sq)]) in pairs.iter().copied().enumerate() {
+                for (m, full) in [(&mut model.mass, &self.mass), (&mut model.stiffness, &self.stiffness)] {
+                    m[(p, q)] = full[(xp, xq)];
+                    same(sp * sq * full[(yp, yq)], full[(xp, xq)], "isotropy");
+                    same(full[(xp, yq)], 0.0, "planes uncoupled");
                 }
+                model.gyroscopic[(p, q)] = sq * self.gyroscopic[(xp, yq)];
+                same(sp * self.gyroscopic[(yp, xq)], -model.gyroscopic[(p, q)], "gyroscopic isotropy");
+                same(self.gyroscopic[(xp, xq)], 0.0, "gyroscopic coupling in one plane");
             }
         }
         model
     }
+}
+
+/// The full-order model of [`FullShaft::new`], built once (the simulator
+/// keeps its model by reference).
+pub fn rotor_model() -> &'static rotorbed_core::RotorModel<H_FULL> {
+    static MODEL: std::sync::OnceLock<Box<rotorbed_core::RotorModel<H_FULL>>> = std::sync::OnceLock::new();
+    MODEL.get_or_init(|| FullShaft::new().rotor_model())
 }
 
 /// A state of the reduced core carried into the full-order simulator: every
@@ -130,11 +151,11 @@ pub fn lift_state(
         let shaft = nalgebra::DVector::from_fn(N_SHAFT, |i, _| q[model_index(i)]);
         let u = &reduction.transform * shaft;
         let mut out = nalgebra::SVector::<f64, N_FULL>::zeros();
-        for (r, &dof) in order.iter().enumerate() {
+        for (r, &(dof, sign)) in order.iter().enumerate() {
             out[r] = match dof {
                 PEDESTAL_X => q[PEDESTAL],
                 PEDESTAL_Y => q[PEDESTAL + 1],
-                d => u[d],
+                d => sign * u[d],
             };
         }
         out

@@ -2,7 +2,7 @@
 //! and stepper (nonlinear supports, faults as stated): a first cut of the
 //! validation that the harness issue asks for.
 
-use rotorbed::full::{FullShaft, N_FULL};
+use rotorbed::full::{rotor_model, FullShaft, FullSimulator};
 use rotorbed_core::params::{Parameters, RPM};
 use rotorbed_core::Simulator;
 
@@ -31,7 +31,7 @@ fn static_equilibria_agree() {
             let mut p = Parameters::default();
             p.initial_speed = rpm * RPM;
             let reduced = Simulator::new(p).unwrap().outputs();
-            let full = Simulator::<N_FULL>::with_model(p, &FullShaft::new().rotor_model()).unwrap().outputs();
+            let full = FullSimulator::with_model(p, rotor_model()).unwrap().outputs();
             let pairs = [
                 (reduced.journal_left_y, full.journal_left_y),
                 (reduced.journal_right_y, full.journal_right_y),
@@ -54,9 +54,8 @@ fn faulted_steady_state_1x_agrees_at_3000_rpm() {
         let mut p = Parameters::default();
         p.initial_speed = 3000.0 * RPM;
         p.rub.tolerance = f64::INFINITY;
-        let full_model = FullShaft::new().rotor_model();
         let mut reduced = Simulator::new(p).unwrap();
-        let mut full = Box::new(Simulator::<N_FULL>::with_model(p, &full_model).unwrap());
+        let mut full = Box::new(FullSimulator::with_model(p, rotor_model()).unwrap());
         let (fs, fr) = (3200.0, 50.0);
         let (mut xr, mut xf) = (Vec::new(), Vec::new());
         for k in 0..(2.5 * fs) as usize {
@@ -89,7 +88,7 @@ fn a_lifted_state_starts_the_full_model_on_the_reduced_orbit() {
         reduced.step(0.5, p.initial_speed).unwrap();
         let shaft = FullShaft::new();
         let reduction = rotorbed::reduction::Reduction::new(&shaft, rotorbed::study::N_MODES);
-        let mut full = Simulator::<N_FULL>::with_model(p, &shaft.rotor_model()).unwrap();
+        let mut full = FullSimulator::with_model(p, rotor_model()).unwrap();
         full.set_state(rotorbed::full::lift_state(&reduction, &reduced.state()));
         let (a, b) = (reduced.outputs().values(), full.outputs().values());
         for (i, (x, y)) in a.iter().zip(&b).enumerate() {

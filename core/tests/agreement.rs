@@ -12,14 +12,14 @@
 //! `--nocapture` prints the worst difference of each case.
 //!
 //! At constant speed both continue from the motion the reference settled
-//! to in one second from the static equilibrium. The equilibrium is
+//! to in two seconds from the static equilibrium. The equilibrium is
 //! unstable at 4500 and 8000 rpm (oil whirl), so the start-up transient
 //! amplifies any rounding difference exponentially: a relative 1e-12
-//! perturbation of the equilibrium grows to 2e-5 m (4500 rpm) and 4e-4 m
-//! (8000 rpm) within a second, where from the settled motion it stays
-//! below 2e-14 m. Only the settled motion can tell an algorithm's error
-//! from the rotor's own sensitivity. The run-up from rest does not amplify
-//! (6e-14 m).
+//! perturbation of the equilibrium grows to 4e-5 m (4500 rpm) and 6e-4 m
+//! (8000 rpm) within a second, and at 8000 rpm it still grows to 3e-11 m
+//! after one second of settling, where after two it stays below 3e-14 m.
+//! Only the settled motion can tell an algorithm's error from the rotor's
+//! own sensitivity. The run-up from rest does not amplify (6e-14 m).
 
 use rotorbed_core::params::{Parameters, RIGID_CASING_TOLERANCE, RPM};
 use rotorbed_core::{Reference, Simulator};
@@ -28,6 +28,8 @@ use rotorbed_core::{Reference, Simulator};
 const PHYSICAL: usize = 14;
 /// Largest difference allowed, m.
 const AGREEMENT: f64 = 1e-9;
+/// Settling time before the comparison at constant speed, s.
+const SETTLE: f64 = 2.0;
 
 /// Steps one second of `speed(t)` both ways from `params`' initial state
 /// after `settle` seconds of the reference at `speed(0)`; the largest
@@ -69,7 +71,7 @@ fn check(case: &str, worst: f64) {
 #[test]
 fn agrees_with_the_reference_at_constant_speed_with_the_compliant_casing() {
     for rpm in [3000.0, 4500.0, 8000.0] {
-        check(&format!("{rpm} rpm, compliant casing"), worst_difference(at(rpm, f64::INFINITY), 1.0, |_| rpm * RPM));
+        check(&format!("{rpm} rpm, compliant casing"), worst_difference(at(rpm, f64::INFINITY), SETTLE, |_| rpm * RPM));
     }
 }
 
@@ -84,7 +86,7 @@ fn agrees_with_the_reference_with_the_rigid_casing() {
     for rpm in [3000.0, 8000.0] {
         check(
             &format!("{rpm} rpm, rigid casing"),
-            worst_difference(at(rpm, RIGID_CASING_TOLERANCE), 1.0, |_| rpm * RPM),
+            worst_difference(at(rpm, RIGID_CASING_TOLERANCE), SETTLE, |_| rpm * RPM),
         );
     }
 }

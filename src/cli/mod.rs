@@ -19,7 +19,7 @@ use std::path::Path;
 use rotorbed_core::params::{Parameters, BOOLEAN_PARAMETERS, REAL_PARAMETERS};
 use rotorbed_core::{Outputs, Simulator};
 
-use crate::full::{FullShaft, N_FULL};
+use crate::full::FullSimulator;
 
 /// An error for people: one line, naming what is wrong.
 pub type CliError = String;
@@ -168,7 +168,7 @@ pub enum AnySimulator {
     /// The core's reduced model.
     Reduced(Box<Simulator>),
     /// The full-order model (boxed: it is large).
-    Full(Box<Simulator<N_FULL>>),
+    Full(Box<FullSimulator>),
 }
 
 impl AnySimulator {
@@ -177,8 +177,8 @@ impl AnySimulator {
         Ok(match kind {
             ModelKind::Reduced => AnySimulator::Reduced(Box::new(Simulator::new(params).map_err(|e| e.to_string())?)),
             ModelKind::Full => {
-                let model = FullShaft::new().rotor_model();
-                AnySimulator::Full(Box::new(Simulator::with_model(params, &model).map_err(|e| e.to_string())?))
+                let model = crate::full::rotor_model();
+                AnySimulator::Full(Box::new(FullSimulator::with_model(params, model).map_err(|e| e.to_string())?))
             }
         })
     }

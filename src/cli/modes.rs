@@ -9,7 +9,7 @@ use rotorbed_core::params::RPM;
 use rotorbed_core::Simulator;
 
 use super::{load_parameters, with_big_stack, CliError, Faults, ModelKind};
-use crate::full::{FullShaft, N_FULL};
+use crate::full::{FullShaft, FullSimulator};
 use crate::linear::{whirling_modes, WhirlingMode};
 use crate::reduction::Reduction;
 use crate::study::{self, LinearRotor, OSCILLATORY_DAMPING_RATIO};
@@ -77,15 +77,14 @@ pub fn compute(args: &Args) -> Result<Vec<WhirlingMode>, CliError> {
     match args.model {
         ModelKind::Reduced => Ok(film_modes(&Simulator::new(p).map_err(|e| e.to_string())?, max_hz)),
         ModelKind::Full => with_big_stack(move || {
-            let model = FullShaft::new().rotor_model();
-            let sim = Box::new(Simulator::<N_FULL>::with_model(p, &model).map_err(|e| e.to_string())?);
+            let sim = Box::new(FullSimulator::with_model(p, crate::full::rotor_model()).map_err(|e| e.to_string())?);
             Ok(film_modes(&sim, max_hz))
         }),
     }
 }
 
 /// Modes of the rotor linearised about the simulator's present (static) state.
-pub fn film_modes<const N: usize>(sim: &Simulator<N>, max_hz: f64) -> Vec<WhirlingMode> {
+pub fn film_modes<const N: usize, const H: usize>(sim: &Simulator<N, H>, max_hz: f64) -> Vec<WhirlingMode> {
     let lin = sim.linearized();
     let dm = |a: &nalgebra::SMatrix<f64, N, N>| DMatrix::from_column_slice(N, N, a.as_slice());
     // Journals and node 19: the first six coordinates, as (x, y) pairs.

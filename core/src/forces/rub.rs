@@ -81,6 +81,16 @@ impl Rub {
         Contact { normal_force, penetration, normal }
     }
 
+    /// The force of [`Rub::force`] alone, N (bit for bit), without its
+    /// tangents.
+    pub fn force_only(&self, position: [f64; 2], velocity: [f64; 2], speed: f64, lambda: f64) -> [f64; 2] {
+        let normal_force = self.contact(position, lambda).normal_force;
+        match self.frame(position, velocity, speed) {
+            Some(frame) if normal_force > 0.0 => [-normal_force * frame.d[0], -normal_force * frame.d[1]],
+            _ => [0.0; 2],
+        }
+    }
+
     /// Force on the disc, N, with the disc centre at `position` (m) from the
     /// casing centre, moving at `velocity` (m/s), spinning at `speed` (rad/s),
     /// with augmented-Lagrange multiplier `lambda` (N).

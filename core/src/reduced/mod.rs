@@ -27,7 +27,6 @@
 pub mod matrices;
 
 use crate::geometry::NodeDof;
-use nalgebra::SMatrix;
 
 /// Number of fixed-interface modes kept (see `docs/reduction.md`).
 pub use matrices::N_MODES;
@@ -36,6 +35,9 @@ pub use matrices::N_MODES;
 pub const N_SHAFT: usize = 12 + N_MODES;
 /// Coordinates of the reduced model: reduced shaft + pedestal.
 pub const N_DOF: usize = N_SHAFT + 2;
+/// Coordinate pairs of the reduced shaft (x, y of a node; the two planes
+/// of a pair of modes).
+pub const N_PAIRS: usize = N_SHAFT / 2;
 /// Coordinates the nonlinear forces act on (the first ones).
 pub const N_NONLINEAR: usize = 8;
 
@@ -77,17 +79,6 @@ pub const fn model_index(i: usize) -> usize {
     } else {
         i + 2
     }
-}
-
-/// A committed `N_SHAFT × N_SHAFT` table embedded into an `N_DOF` matrix.
-pub fn embed(table: &[[f64; N_SHAFT]; N_SHAFT]) -> SMatrix<f64, N_DOF, N_DOF> {
-    let mut m = SMatrix::zeros();
-    for (i, row) in table.iter().enumerate() {
-        for (j, &v) in row.iter().enumerate() {
-            m[(model_index(i), model_index(j))] = v;
-        }
-    }
-    m
 }
 
 /// Rayleigh coefficients `(α, β)` of `C = α M + β K` that give damping

@@ -7,7 +7,7 @@ use nalgebra::{SMatrix, SVector};
 
 use crate::forces::looseness::Looseness;
 use crate::forces::oil_film::ShortBearing;
-use crate::forces::rub::{Rub, RubForce};
+use crate::forces::rub::Rub;
 use crate::forces::ForceTangent;
 use crate::reduced::{LEFT_JOURNAL, N_NONLINEAR, PEDESTAL, RIGHT_JOURNAL, RUB_NODE};
 use crate::stepper::{NonlinearForce, NonlinearLoad};
@@ -31,59 +31,109 @@ fn pair(v: &NlVector, i: usize) -> [f64; 2] {
     [v[i], v[i + 1]]
 }
 
-/// Adds a planar force tangent acting on coordinates `(i, i+1)` and
-/// depending on `(j, j+1)` with `sign`.
-fn add_tangent(f: &mut NonlinearForce<N_NONLINEAR>, t: &ForceTangent, i: usize, j: usize, sign: f64) {
-    for a in 0..2 {
-        for b in 0..2 {
-            f.d_position[(i + a, j + b)] += sign * t.d_position[a][b];
-            f.d_velocity[(i + a, j + b)] += sign * t.d_velocity[a][b];
-        }
-    }
+/// The planar laws of the load at one state: each film and the rub as a
+/// force with (optionally) its tangents, the support as force and slope.
+struct Laws {
+    left: ForceTangent,
+    /// The right film, journal relative to the pedestal.
+    right: ForceTangent,
+    rub: ForceTangent,
+    /// Vertical support of the pedestal: force, N, and slope, N/m.
+    support: (f64, f64),
 }
 
 impl RotorLoad {
-    /// Rub force at disc-2 position `q`, velocity `w`.
-    fn rub_force(&self, rub: &Rub, q: &NlVector, w: &NlVector, speed: f64, lambda: f64) -> RubForce {
-        let p = pair(q, RUB_NODE);
-        rub.force([p[0] - self.casing_centre[0], p[1] - self.casing_centre[1]], pair(w, RUB_NODE), speed, lambda)
+    /// The laws at positions `q`, velocities `w`; without their tangents
+    /// (left zero) unless `tangents`.
+    fn laws(&self, q: &NlVector, w: &NlVector, speed: f64, lambda: f64, tangents: bool) -> Laws {
+        let film = |x: [f64; 2], v: [f64; 2]| {
+            if tangents {
+                self.bearing.force_and_tangent(x, v, speed)
+            } else {
+                ForceTangent { force: self.bearing.force(x, v, speed), ..ForceTangent::ZERO }
+            }
+        };
+        let left = film(pair(q, LEFT_JOURNAL), pair(w, LEFT_JOURNAL));
+        let (j, p) = (RIGHT_JOURNAL, PEDESTAL);
+        let right = film([q[j] - q[p], q[j + 1] - q[p + 1]], [w[j] - w[p], w[j + 1] - w[p + 1]]);
+        let rub = match &self.rub {
+            Some(rub) => {
+                let x = pair(q, RUB_NODE);
+                let x = [x[0] - self.casing_centre[0], x[1] - self.casing_centre[1]];
+                let v = pair(w, RUB_NODE);
+                if tangents {
+                    rub.force(x, v, speed, lambda).tangent
+                } else {
+                    ForceTangent { force: rub.force_only(x, v, speed, lambda), ..ForceTangent::ZERO }
+                }
+            }
+            None => ForceTangent::ZERO,
+        };
+        Laws { left, right, rub, support: self.support.force(q[PEDESTAL + 1]) }
+    }
+
+    /// The nonlinear forces of `laws` on the eight coordinates: the right
+    /// film acts equally and oppositely on journal and pedestal.
+    fn forces(laws: &Laws) -> NlVector {
+        let mut f = NlVector::zeros();
+        let (j, p) = (RIGHT_JOURNAL, PEDESTAL);
+        for k in 0..2 {
+            f[LEFT_JOURNAL + k] += laws.left.force[k];
+            f[j + k] += laws.right.force[k];
+            f[p + k] -= laws.right.force[k];
+            f[RUB_NODE + k] += laws.rub.force[k];
+        }
+        f[p + 1] += laws.support.0;
+        f
+    }
+
+    /// Scatters the 2 × 2 tangents `part(law)` of `laws` into an 8 × 8
+    /// matrix (the support's slope too, when `support`).
+    fn tangent(laws: &Laws, part: impl Fn(&ForceTangent) -> [[f64; 2]; 2], support: bool) -> NlMatrix {
+        let mut t = NlMatrix::zeros();
+        let mut add = |m: [[f64; 2]; 2], i: usize, j: usize, sign: f64| {
+            for a in 0..2 {
+                for b in 0..2 {
+                    t[(i + a, j + b)] += sign * m[a][b];
+                }
+            }
+        };
+        let (j, p) = (RIGHT_JOURNAL, PEDESTAL);
+        add(part(&laws.left), LEFT_JOURNAL, LEFT_JOURNAL, 1.0);
+        let right = part(&laws.right);
+        add(right, j, j, 1.0);
+        add(right, j, p, -1.0);
+        add(right, p, j, -1.0);
+        add(right, p, p, 1.0);
+        add(part(&laws.rub), RUB_NODE, RUB_NODE, 1.0);
+        if support {
+            t[(p + 1, p + 1)] += laws.support.1;
+        }
+        t
     }
 }
 
 impl NonlinearLoad<N_NONLINEAR> for RotorLoad {
     fn evaluate(&self, q: &NlVector, w: &NlVector, speed: f64, lambda: f64) -> NonlinearForce<N_NONLINEAR> {
-        let mut f =
-            NonlinearForce { force: NlVector::zeros(), d_position: NlMatrix::zeros(), d_velocity: NlMatrix::zeros() };
-        let left = self.bearing.force_and_tangent(pair(q, LEFT_JOURNAL), pair(w, LEFT_JOURNAL), speed);
-        f.force[LEFT_JOURNAL] += left.force[0];
-        f.force[LEFT_JOURNAL + 1] += left.force[1];
-        add_tangent(&mut f, &left, LEFT_JOURNAL, LEFT_JOURNAL, 1.0);
-
-        // Right film: journal relative to the pedestal, equal and opposite.
-        let (j, p) = (RIGHT_JOURNAL, PEDESTAL);
-        let rel = [q[j] - q[p], q[j + 1] - q[p + 1]];
-        let rel_v = [w[j] - w[p], w[j + 1] - w[p + 1]];
-        let right = self.bearing.force_and_tangent(rel, rel_v, speed);
-        for k in 0..2 {
-            f.force[j + k] += right.force[k];
-            f.force[p + k] -= right.force[k];
+        let laws = self.laws(q, w, speed, lambda, true);
+        NonlinearForce {
+            force: Self::forces(&laws),
+            d_position: Self::tangent(&laws, |t| t.d_position, true),
+            d_velocity: Self::tangent(&laws, |t| t.d_velocity, false),
         }
-        add_tangent(&mut f, &right, j, j, 1.0);
-        add_tangent(&mut f, &right, j, p, -1.0);
-        add_tangent(&mut f, &right, p, j, -1.0);
-        add_tangent(&mut f, &right, p, p, 1.0);
+    }
 
-        if let Some(rub) = &self.rub {
-            let r = self.rub_force(rub, q, w, speed, lambda);
-            f.force[RUB_NODE] += r.tangent.force[0];
-            f.force[RUB_NODE + 1] += r.tangent.force[1];
-            add_tangent(&mut f, &r.tangent, RUB_NODE, RUB_NODE, 1.0);
-        }
+    fn force(&self, q: &NlVector, w: &NlVector, speed: f64, lambda: f64) -> NlVector {
+        Self::forces(&self.laws(q, w, speed, lambda, false))
+    }
 
-        let (fy, ky) = self.support.force(q[PEDESTAL + 1]);
-        f.force[PEDESTAL + 1] += fy;
-        f.d_position[(PEDESTAL + 1, PEDESTAL + 1)] += ky;
-        f
+    fn step_tangent(&self, q: &NlVector, w: &NlVector, speed: f64, lambda: f64, c: f64) -> (NlVector, NlMatrix) {
+        let laws = self.laws(q, w, speed, lambda, true);
+        let combined = |t: &ForceTangent| {
+            let (p, v) = (t.d_position, t.d_velocity);
+            [[p[0][0] + c * v[0][0], p[0][1] + c * v[0][1]], [p[1][0] + c * v[1][0], p[1][1] + c * v[1][1]]]
+        };
+        (Self::forces(&laws), Self::tangent(&laws, combined, true))
     }
 
     /// Augmented-Lagrange update of the rub multiplier. The paper's

@@ -2,6 +2,8 @@
 //! named outputs out, the whole state as a plain value.
 //!
 //! * [`model`]: the linear rotor model and what the parameters fix;
+//! * [`pairs`]: the shaft's coordinates as complex pairs;
+//! * [`lean`]: the simulator's own step;
 //! * [`laws`]: the force laws of the parameters;
 //! * [`load`]: the nonlinear load and the coordinates it acts on;
 //! * [`statics`]: the static equilibrium a run starts from;
@@ -13,34 +15,37 @@
 use core::f64::consts::TAU;
 
 use crate::params::Parameters;
-use crate::reduced::{N_DOF, N_NONLINEAR};
+use crate::reduced::{N_DOF, N_NONLINEAR, N_PAIRS};
 use crate::state::State;
 use crate::stepper::{Kinematics, LinearDynamics, NewmarkError, NonlinearLoad, StepStats};
 
 mod contact;
 mod error;
 mod laws;
+mod lean;
 mod load;
 mod model;
 mod outputs;
+mod pairs;
 mod reference;
 mod statics;
 
 pub use error::{BuildError, StepError};
+use lean::Lean;
 use load::NlVector;
 pub use load::RotorLoad;
 pub(crate) use model::Model;
 pub use model::RotorModel;
 pub use outputs::Outputs;
-use reference::DenseNewmark;
 pub use reference::Reference;
 
 /// The faulted rotor, ready to step: by default the core's reduced model
-/// (`N = N_DOF`); any [`RotorModel`] with the same layout steps the same way.
+/// (`N = N_DOF` coordinates, `H = N_PAIRS` shaft pairs); any [`RotorModel`]
+/// of `H` pairs with the same layout steps the same way, with `N = 2H + 2`.
 #[derive(Clone, Debug)]
-pub struct Simulator<const N: usize = N_DOF> {
-    model: Model<N>,
-    engine: DenseNewmark<N>,
+pub struct Simulator<const N: usize = N_DOF, const H: usize = N_PAIRS> {
+    model: Model<H>,
+    engine: Lean<H>,
     state: State<N>,
     last_stats: StepStats,
 }
@@ -61,12 +66,12 @@ pub(crate) struct InternalStep {
 }
 
 /// A stepping algorithm: the Newmark–Newton solve of one internal step.
-pub(crate) trait Engine<const N: usize> {
+pub(crate) trait Engine<const N: usize, const H: usize> {
     /// The kinematics at the end of `step` from `k`, with the rub
     /// multiplier `lambda` warm-started and updated in place.
     fn advance(
         &mut self,
-        model: &Model<N>,
+        model: &Model<H>,
         k: &Kinematics<N>,
         step: &InternalStep,
         lambda: &mut f64,
@@ -77,18 +82,20 @@ impl Simulator<N_DOF> {
     /// Builds the simulator of the core's reduced model and places the rotor
     /// at rest in its static equilibrium at `params.initial_speed`.
     pub fn new(params: Parameters) -> Result<Self, BuildError> {
-        Self::with_model(params, &RotorModel::reduced())
+        Self::with_model(params, RotorModel::reduced())
     }
 }
 
-impl<const N: usize> Simulator<N> {
-    /// Builds the simulator of `model` and places the rotor at rest in its
-    /// static equilibrium at `params.initial_speed`.
-    pub fn with_model(params: Parameters, model: &RotorModel<N>) -> Result<Self, BuildError> {
+impl<const N: usize, const H: usize> Simulator<N, H> {
+    /// Builds the simulator of `model` (kept by reference: the core's own is
+    /// a table in flash) and places the rotor at rest in its static
+    /// equilibrium at `params.initial_speed`.
+    pub fn with_model(params: Parameters, model: &'static RotorModel<H>) -> Result<Self, BuildError> {
+        const { assert!(N == 2 * H + 2, "a model of H pairs has 2H + 2 coordinates") };
         params.validate()?;
         let mut model = Model::healthy(params, model)?;
         let state = model.place_at_rest()?;
-        Ok(Self { model, engine: DenseNewmark::default(), state, last_stats: StepStats::default() })
+        Ok(Self { model, engine: Lean::default(), state, last_stats: StepStats::default() })
     }
 
     /// The parameters the simulator was built with.
@@ -96,9 +103,10 @@ impl<const N: usize> Simulator<N> {
         &self.model.params
     }
 
-    /// The linear matrices of the reduced model (for linear analyses).
-    pub fn dynamics(&self) -> &LinearDynamics<N> {
-        &self.model.dynamics
+    /// The linear matrices of all coordinates, assembled (for linear
+    /// analyses).
+    pub fn dynamics(&self) -> LinearDynamics<N> {
+        self.model.dense_dynamics()
     }
 
     /// The equations of motion linearised about the present state: the
@@ -111,7 +119,7 @@ impl<const N: usize> Simulator<N> {
         let q: NlVector = k.displacement.fixed_rows::<N_NONLINEAR>(0).into_owned();
         let w: NlVector = k.velocity.fixed_rows::<N_NONLINEAR>(0).into_owned();
         let f = self.model.load.evaluate(&q, &w, self.state.speed, self.state.multiplier);
-        let mut lin = self.model.dynamics;
+        let mut lin = self.model.dense_dynamics();
         for i in 0..N_NONLINEAR {
             for j in 0..N_NONLINEAR {
                 lin.stiffness[(i, j)] -= f.d_position[(i, j)];
@@ -157,9 +165,9 @@ impl<const N: usize> Simulator<N> {
 /// interval into equal internal steps, ramps the speed linearly, applies the
 /// impact law after each step and commits the state only if every step
 /// succeeded.
-fn drive<const N: usize>(
-    model: &Model<N>,
-    engine: &mut impl Engine<N>,
+fn drive<const N: usize, const H: usize>(
+    model: &Model<H>,
+    engine: &mut impl Engine<N, H>,
     state: &mut State<N>,
     last_stats: &mut StepStats,
     interval: f64,

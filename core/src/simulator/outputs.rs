@@ -77,7 +77,7 @@ impl Outputs {
     }
 }
 
-impl<const N: usize> Simulator<N> {
+impl<const N: usize, const H: usize> Simulator<N, H> {
     /// The outputs at the present state.
     pub fn outputs(&self) -> Outputs {
         let (model, state) = (&self.model, &self.state);

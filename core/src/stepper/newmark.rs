@@ -50,7 +50,8 @@ impl Newmark {
     /// second order.
     pub const AVERAGE_ACCELERATION: Self = Self { beta: 0.25, gamma: 0.5 };
 
-    fn coefficients(&self, h: f64) -> [f64; 6] {
+    /// `[a₀, a₁, a₂, a₃, a₄, a₅]` of the step `h` (module docs).
+    pub fn coefficients(&self, h: f64) -> [f64; 6] {
         let (b, g) = (self.beta, self.gamma);
         [1.0 / (b * h * h), g / (b * h), 1.0 / (b * h), 1.0 / (2.0 * b) - 1.0, g / b - 1.0, h * (g / (2.0 * b) - 1.0)]
     }
@@ -103,6 +104,28 @@ pub trait NonlinearLoad<const NL: usize> {
     /// Nonlinear forces at positions `q`, velocities `w`, speed `speed`
     /// (rad/s) and augmented-Lagrange multiplier `lambda`.
     fn evaluate(&self, q: &SVector<f64, NL>, w: &SVector<f64, NL>, speed: f64, lambda: f64) -> NonlinearForce<NL>;
+
+    /// The force of [`NonlinearLoad::evaluate`] alone (bit for bit), for
+    /// loads that can skip their tangents.
+    fn force(&self, q: &SVector<f64, NL>, w: &SVector<f64, NL>, speed: f64, lambda: f64) -> SVector<f64, NL> {
+        self.evaluate(q, w, speed, lambda).force
+    }
+
+    /// The force and its derivative along a Newmark step, in which the
+    /// velocities follow the positions as `w = c q + const`:
+    /// `T = ∂f/∂q + c ∂f/∂q̇` (the force bit for bit that of
+    /// [`NonlinearLoad::evaluate`]).
+    fn step_tangent(
+        &self,
+        q: &SVector<f64, NL>,
+        w: &SVector<f64, NL>,
+        speed: f64,
+        lambda: f64,
+        c: f64,
+    ) -> (SVector<f64, NL>, SMatrix<f64, NL, NL>) {
+        let f = self.evaluate(q, w, speed, lambda);
+        (f.force, f.d_position + f.d_velocity * c)
+    }
 
     /// Given the converged positions `q` of pass `pass` (1, 2, …) for
     /// multiplier `lambda` and the step's compliance `∂q/∂f_nl` (computed

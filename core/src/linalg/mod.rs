@@ -1,7 +1,12 @@
-//! Dense LU factorisation with partial pivoting for fixed-size matrices of
-//! any const size (nalgebra's own needs `typenum` sizes in generic code).
-//! Plain loops over the column-major storage in a fixed order: the same bits
-//! on every target, and no bounds checks in the inner loops.
+//! Dense linear algebra for fixed-size matrices of any const size
+//! (nalgebra's own decompositions need `typenum` sizes in generic code):
+//! LU with partial pivoting here, the symmetric factorisations in
+//! [`symmetric`]. Plain loops in a fixed order: the same bits on every
+//! target, and no bounds checks in the inner loops.
+
+pub mod symmetric;
+
+pub use symmetric::{symmetric_eigen, Cholesky, Pencil};
 
 use nalgebra::{SMatrix, SVector};
 
