@@ -3,81 +3,120 @@
 instructions per internal step (QEMU -icount shift=0, SysTick), for the
 Cortex-M4F (mps2-an386) and the Cortex-M7 with FPv5-D16 (mps2-an500).
 
-    python3 embedded/measure.py        # from the repository root or embedded/
+    python3 embedded/measure.py          # the table, with every command
+    python3 embedded/measure.py --json   # one JSON object (below), nothing else on stdout
 
 Prints every figure of docs/embedded.md with the command that gives it.
 Needs qemu-system-arm and, for the section sizes, arm-none-eabi-size
 (apt: binutils-arm-none-eabi) or llvm-size.
+
+The JSON object: instructions per internal step of the runs from the
+settled motion (`steady_8000`: 8000 rpm, disc clear of the casing;
+`rubbing_3000`: 3000 rpm, rubbing all round; `ramp`: 8000 -> 8100 rpm over
+the run) and of the runs from the static equilibrium (`startup_3000` ...),
+per core; the RAM each core needs (static data + peak stack, bytes), the
+flash (vector table + text + rodata + data, bytes), the RAM budget of
+memory.x, and the internal step h (s):
+
+    {"m7": {"steady_8000": ..., "rubbing_3000": ..., "ramp": ..., ...},
+     "m4f": {...}, "ram_bytes": {"m4f": ..., "m7": ...},
+     "flash_bytes": {"m4f": ..., "m7": ...}, "ram_budget_bytes": ...,
+     "stack_bytes": {...}, "simulator_bytes": ..., "time_step_s": ...}
 """
+import json
 import os
+import re
 import shutil
+import struct
 import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 M7_FLAGS = '["-C","target-cpu=cortex-m7","-C","target-feature=+fp-armv8d16"]'
 VARIANTS = [
-    ("Cortex-M4F", "mps2-an386", "cortex-m4", "target", []),
-    ("Cortex-M7 FPv5-D16", "mps2-an500", "cortex-m7", "target/m7",
+    ("m4f", "Cortex-M4F", "mps2-an386", "cortex-m4", "target", []),
+    ("m7", "Cortex-M7 FPv5-D16", "mps2-an500", "cortex-m7", "target/m7",
      ["--config", f"target.thumbv7em-none-eabihf.rustflags={M7_FLAGS}"]),
 ]
 QEMU = ["-nographic", "-monitor", "none", "-serial", "none",
         "-semihosting-config", "enable=on,target=native",
         "-icount", "shift=0,align=off,sleep=off", "-kernel"]
+# JSON key of each firmware run.
+RUN_KEYS = {"steady8000": "steady_8000", "rubbing3000": "rubbing_3000", "ramp8000": "ramp",
+            "const3000": "startup_3000", "const4500": "startup_4500", "const8000": "startup_8000",
+            "ramp3000": "startup_ramp_3000"}
 
 
-def show(cmd):
-    print("  $ " + " ".join(a if " " not in a and '"' not in a else f"'{a}'" for a in cmd))
-
-
-def main():
+def measure(say):
     size_tool = shutil.which("arm-none-eabi-size") or shutil.which("llvm-size")
-    for name, machine, cpu, tdir, extra in VARIANTS:
-        print(f"== {name} on QEMU {machine}")
+    with open(os.path.join(HERE, "memory.x")) as f:
+        ram_budget = int(re.search(r"RAM\s*:.*LENGTH\s*=\s*(\d+)K", f.read()).group(1)) * 1024
+    result = {"ram_bytes": {}, "flash_bytes": {}, "stack_bytes": {}, "ram_budget_bytes": ram_budget}
+    for key, name, machine, cpu, tdir, extra in VARIANTS:
+        say(f"== {name} on QEMU {machine}")
         build = ["cargo", "build", "--release", "--target-dir", tdir] + extra
-        show(["cd", "embedded", "&&"] + build)
-        subprocess.run(build, cwd=HERE, check=True, stderr=subprocess.DEVNULL)
+        say("  $ " + " ".join(["cd", "embedded", "&&"] + [a if '"' not in a else f"'{a}'" for a in build]))
+        subprocess.run(build, cwd=HERE, check=True, stderr=subprocess.DEVNULL, stdout=subprocess.DEVNULL)
         elf = os.path.join(tdir, "thumbv7em-none-eabihf/release/rotorbed-embedded")
+        sec = {}
         if size_tool:
-            cmd = [os.path.basename(size_tool), "-A", elf]
-            show(cmd)
+            say(f"  $ {os.path.basename(size_tool)} -A {elf}")
             out = subprocess.run([size_tool, "-A", elf], cwd=HERE, check=True,
                                  capture_output=True, text=True).stdout
-            sec = {}
             for line in out.splitlines():
                 w = line.split()
                 if len(w) >= 2 and w[0].startswith(".") and w[1].isdigit():
                     sec[w[0]] = int(w[1])
-            flash = sec.get(".vector_table", 0) + sec.get(".text", 0) + sec.get(".rodata", 0) + sec.get(".data", 0)
-            print(f"  flash: .vector_table {sec.get('.vector_table', 0)} + .text {sec.get('.text', 0)}"
-                  f" + .rodata {sec.get('.rodata', 0)} + .data {sec.get('.data', 0)} = {flash} B"
-                  f" ({flash / 1024:.1f} KiB)")
-            print(f"  static RAM: .data {sec.get('.data', 0)} + .bss {sec.get('.bss', 0)}"
-                  f" + .uninit {sec.get('.uninit', 0)} B")
+            flash = sum(sec.get(s, 0) for s in (".vector_table", ".text", ".rodata", ".data"))
+            result["flash_bytes"][key] = flash
+            say(f"  flash: .vector_table {sec.get('.vector_table', 0)} + .text {sec.get('.text', 0)}"
+                f" + .rodata {sec.get('.rodata', 0)} + .data {sec.get('.data', 0)} = {flash} B"
+                f" ({flash / 1024:.1f} KiB)")
+            say(f"  static RAM: .data {sec.get('.data', 0)} + .bss {sec.get('.bss', 0)}"
+                f" + .uninit {sec.get('.uninit', 0)} B")
         run = ["qemu-system-arm", "-machine", machine, "-cpu", cpu] + QEMU + [elf]
-        show(run)
-        p = subprocess.run(run, cwd=HERE, capture_output=True, text=True, timeout=600)
+        say("  $ " + " ".join(run))
+        p = subprocess.run(run, cwd=HERE, capture_output=True, text=True, timeout=1200)
         if p.returncode != 0:
-            print(p.stdout[-2000:], p.stderr[-2000:])
-            sys.exit(f"firmware failed with exit code {p.returncode}")
-        lines = [l.split() for l in p.stdout.splitlines() if not l.startswith(("o ", "state "))]
+            sys.exit(f"firmware failed with exit code {p.returncode}:\n{p.stdout[-2000:]}\n{p.stderr[-2000:]}")
+        lines = [l.split() for l in p.stdout.splitlines() if not l.startswith(("o ", "state ", "start "))]
         get = {l[0]: l for l in lines if l}
         instr, ticks = int(get["calibrate"][1]), int(get["calibrate"][2])
         per_tick = round(instr / ticks)
-        print(f"  calibration: {instr} instructions in {ticks} SysTick ticks -> {per_tick} instructions a tick")
-        print(f"  peak stack (printed + timed passes): {get['stack'][1]} B of {get['stack'][2]} B;"
-              f" size_of::<Simulator>() = {get['size'][2]} B; stack on entry to main {get['main'][2]} B")
-        steps = None
+        say(f"  calibration: {instr} instructions in {ticks} SysTick ticks -> {per_tick} instructions a tick")
+        stack = int(get["stack"][1])
+        static_ram = sec.get(".data", 0) + sec.get(".bss", 0) + sec.get(".uninit", 0)
+        result["stack_bytes"][key] = stack
+        result["ram_bytes"][key] = static_ram + stack
+        result["simulator_bytes"] = int(get["size"][2])
+        say(f"  peak stack (printed + timed passes): {stack} B of {get['stack'][2]} B;"
+            f" size_of::<Simulator>() = {get['size'][2]} B; stack on entry to main {get['main'][2]} B")
+        say(f"  RAM: static {static_ram} B + peak stack {stack} B = {static_ram + stack} B"
+            f" ({(static_ram + stack) / 1024:.1f} KiB) of {ram_budget} B")
+        steps, per_run = None, {}
         for l in lines:
+            if l[0] == "h":
+                result["time_step_s"] = struct.unpack("<d", int(l[1], 16).to_bytes(8, "little"))[0]
             if l[0] == "run":
                 steps = int(l[3])
             if l[0] == "stackphase":
-                print(f"  stack {l[1]}: Simulator::new {l[2]} B, first step {l[3]} B, other steps {l[4]} B")
+                say(f"  stack {l[1]}: building {l[2]} B, first step {l[3]} B, other steps {l[4]} B")
         for l in lines:
             if l[0] == "ticks":
                 new, first, rest = (int(x) * per_tick for x in l[2:5])
-                print(f"  instructions {l[1]}: Simulator::new {new}, first step {first},"
-                      f" each of the other {steps - 1} steps {rest / (steps - 1):.1f}")
+                per_step = rest / (steps - 1)
+                per_run[RUN_KEYS.get(l[1], l[1])] = round(per_step)
+                say(f"  instructions {l[1]}: building {new}, first step {first},"
+                    f" each of the other {steps - 1} steps {per_step:.1f}")
+        result[key] = per_run
+    return result
+
+
+def main():
+    if "--json" in sys.argv[1:]:
+        print(json.dumps(measure(lambda _: None), indent=1))
+    else:
+        measure(print)
 
 
 if __name__ == "__main__":

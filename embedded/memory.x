@@ -7,10 +7,10 @@
  * must fit (128 KB flash), not the size of the board's SSRAM: the link fails
  * when .text + .rodata + .data outgrow FLASH or .data + .bss outgrow RAM,
  * and the firmware fails at run time (stack painting) when the stack ran
- * into .bss. RAM is what the default simulator needs (docs/embedded.md):
- * the 32 KB goal of issue 5 is not met by the core as it stands. */
+ * into .bss. RAM is the microcontroller's 32 KB budget, which the default
+ * simulator meets with room to spare (docs/embedded.md). */
 MEMORY
 {
   FLASH : ORIGIN = 0x00000000, LENGTH = 128K
-  RAM   : ORIGIN = 0x20000000, LENGTH = 256K
+  RAM   : ORIGIN = 0x20000000, LENGTH = 32K
 }

@@ -15,7 +15,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use rotorbed_core::{Outputs, Parameters, Simulator};
+use rotorbed_core::{Outputs, Parameters, Simulator, State};
 
 struct Variant {
     name: &'static str,
@@ -143,6 +143,12 @@ fn compare(v: &Variant, text: &str) -> usize {
                 sim = Some((w[1].to_string(), Simulator::new(params).expect("host simulator"), 0));
                 runs += 1;
             }
+            Some("start") => {
+                let (name, s, _) = sim.as_mut().expect("start before a run line");
+                assert_eq!(w[1], name, "start state of another run");
+                let bytes: Vec<u8> = (0..w[2].len() / 2).map(|i| bits(&w[2][2 * i..2 * i + 2]) as u8).collect();
+                s.set_state(State::from_bytes(&bytes).expect("a state"));
+            }
             Some("o") => {
                 let (name, s, k) = sim.as_mut().expect("outputs before a run line");
                 assert_eq!(w[1], name, "outputs of another run");
@@ -176,7 +182,7 @@ fn compare(v: &Variant, text: &str) -> usize {
             _ => {}
         }
     }
-    assert_eq!(runs, 4, "{}: expected 4 runs", v.name);
+    assert_eq!(runs, 7, "{}: expected 7 runs", v.name);
     compared
 }
 

@@ -348,3 +348,36 @@ fn output_values_follow_their_names() {
         "N"
     );
 }
+
+/// The simulator keeps the shaft as one plane's matrices; assembled again
+/// for all coordinates (the reference stepper and linear analyses use
+/// them) they are the committed reduction's tables entry for entry, with
+/// the pedestal from the parameters and the Rayleigh damping of the shaft.
+#[test]
+fn assembled_matrices_are_the_committed_reduction() {
+    use rotorbed_core::reduced::{matrices, model_index, rayleigh_coefficients, N_SHAFT, PEDESTAL};
+    let p = Parameters::default();
+    let d = Simulator::new(p).unwrap().dynamics();
+    let [w1, w2] = matrices::RAYLEIGH_OMEGA;
+    let (alpha, beta) = rayleigh_coefficients(p.rayleigh_xi1, p.rayleigh_xi2, w1, w2);
+    for i in 0..N_SHAFT {
+        for j in 0..N_SHAFT {
+            let (r, c) = (model_index(i), model_index(j));
+            let (m, k) = (matrices::SHAFT_MASS[i][j], matrices::SHAFT_STIFFNESS[i][j]);
+            assert_eq!(d.mass[(r, c)], m, "M at {i},{j}");
+            assert_eq!(d.stiffness[(r, c)], k, "K at {i},{j}");
+            assert_eq!(d.gyroscopic[(r, c)], matrices::SHAFT_GYROSCOPIC[i][j], "G at {i},{j}");
+            assert!((d.damping[(r, c)] - (alpha * m + beta * k)).abs() <= 1e-12 * (alpha * m + beta * k).abs());
+        }
+    }
+    let (px, py) = (PEDESTAL, PEDESTAL + 1);
+    for (r, c) in [(px, px), (py, py)] {
+        assert_eq!(d.mass[(r, c)], p.pedestal.mass);
+        assert_eq!(d.damping[(r, c)], p.pedestal.damping);
+    }
+    assert_eq!(d.stiffness[(px, px)], p.looseness.foundation_stiffness);
+    assert_eq!(d.stiffness[(py, py)], 0.0, "the vertical support is the looseness law");
+    let pedestal_row =
+        |m: &nalgebra::SMatrix<f64, 26, 26>, r: usize| (0..26).filter(|&c| c != r).all(|c| m[(r, c)] == 0.0);
+    assert!([px, py].iter().all(|&r| pedestal_row(&d.mass, r) && pedestal_row(&d.stiffness, r)));
+}

@@ -10,12 +10,14 @@
 //! cpuid <hex>                               SCB CPUID of the core that ran
 //! h <f64 bits>                              the interval of every step (= the internal step)
 //! run <name> <initial speed bits> <steps>   a simulator built at rest at that speed
+//! start <name> <hex bytes>                  ... continued from this State::to_bytes()
 //! o <name> <k> <speed bits> <13 outputs>    outputs after k steps (k = 0: as built), the
 //!                                           step's target speed, every output as f64 bits
 //!                                           in the order of Outputs::NAMES (rub.contact 0.0/1.0)
 //! state <name> <hex bytes>                  State::to_bytes() at the end of the run
-//! ticks <name> <new> <first step> <rest>    SysTick ticks: Simulator::new, the first step
-//!                                           (builds the step operator), the other steps
+//! ticks <name> <new> <first step> <rest>    SysTick ticks: building the simulator (in place,
+//!                                           Simulator::rebuild), the first step (builds the
+//!                                           step operator), the other steps
 //! calibrate <instructions> <ticks>          a loop of known instruction count, timed
 //! stackphase <name> <new> <first> <rest>   peak stack, bytes, of each phase (repainted between)
 //! main sp <bytes>                          stack in use on entry to main
@@ -46,22 +48,33 @@ use rotorbed_core::{Outputs, Parameters, Simulator, State};
 /// Internal steps of each run.
 const STEPS: u32 = 200;
 
-/// What a run steps: built at rest at `initial_rpm`, then `STEPS` steps of
-/// one internal step each, the target speed going linearly from
-/// `initial_rpm` to `final_rpm` (constant when they are equal).
+/// What a run steps: built at rest at `initial_rpm` (and continued from
+/// the state `start`, if given), then `STEPS` steps of one internal step
+/// each, the target speed going linearly from `initial_rpm` to `final_rpm`
+/// (constant when they are equal).
 struct Run {
     name: &'static str,
     initial_rpm: f64,
     final_rpm: f64,
+    start: Option<&'static [u8; State::BYTES]>,
 }
 
-const RUNS: [Run; 4] = [
-    Run { name: "const3000", initial_rpm: 3000.0, final_rpm: 3000.0 },
-    Run { name: "const4500", initial_rpm: 4500.0, final_rpm: 4500.0 },
-    Run { name: "const8000", initial_rpm: 8000.0, final_rpm: 8000.0 },
-    // A run-up: the speed changes every step, so the step operator is
-    // rebuilt every step (the costly case for real time).
-    Run { name: "ramp3000", initial_rpm: 3000.0, final_rpm: 3100.0 },
+/// The settled motion at 3000 rpm (disc 2 rubbing all round) and at
+/// 8000 rpm (clear of the casing), computed by build.rs.
+static SETTLED_3000: [u8; State::BYTES] = *include_bytes!(concat!(env!("OUT_DIR"), "/settled3000.bin"));
+static SETTLED_8000: [u8; State::BYTES] = *include_bytes!(concat!(env!("OUT_DIR"), "/settled8000.bin"));
+
+const RUNS: [Run; 7] = [
+    // From the static equilibrium: the start-up, into the rub.
+    Run { name: "const3000", initial_rpm: 3000.0, final_rpm: 3000.0, start: None },
+    Run { name: "const4500", initial_rpm: 4500.0, final_rpm: 4500.0, start: None },
+    Run { name: "const8000", initial_rpm: 8000.0, final_rpm: 8000.0, start: None },
+    Run { name: "ramp3000", initial_rpm: 3000.0, final_rpm: 3100.0, start: None },
+    // From the settled motion: what a step costs in steady operation,
+    // rubbing, and in a run-up (the speed changes every step).
+    Run { name: "steady8000", initial_rpm: 8000.0, final_rpm: 8000.0, start: Some(&SETTLED_8000) },
+    Run { name: "rubbing3000", initial_rpm: 3000.0, final_rpm: 3000.0, start: Some(&SETTLED_3000) },
+    Run { name: "ramp8000", initial_rpm: 8000.0, final_rpm: 8100.0, start: Some(&SETTLED_8000) },
 ];
 
 impl Run {
@@ -74,42 +87,53 @@ impl Run {
 
 // ---------------------------------------------------------------- output
 
-/// One line, written to the host's stdout with a single semihosting call.
+/// Capacity of the output buffer: a line longer than this (the state's hex)
+/// goes out in several semihosting writes.
+const LINE_CAPACITY: usize = 256;
+
+/// One line of output, written to the host's stdout in semihosting calls
+/// of up to [`LINE_CAPACITY`] bytes.
 struct Line {
-    buf: [u8; 1536],
-    len: usize,
+    buf: heapless::String<LINE_CAPACITY>,
+    started: bool,
 }
 
 impl Line {
     fn new() -> Self {
-        Self { buf: [0; 1536], len: 0 }
+        Self { buf: heapless::String::new(), started: false }
     }
 
-    fn push(&mut self, b: u8) {
-        if self.len < self.buf.len() {
-            self.buf[self.len] = b;
-            self.len += 1;
+    fn push(&mut self, c: char) {
+        if self.buf.push(c).is_err() {
+            self.flush();
+            let _ = self.buf.push(c);
         }
+        self.started = true;
+    }
+
+    fn flush(&mut self) {
+        send_str(&self.buf);
+        self.buf.clear();
     }
 
     fn hex(&mut self, value: u64, digits: u32) {
         for i in (0..digits).rev() {
-            self.push(b"0123456789abcdef"[((value >> (4 * i)) & 0xf) as usize]);
+            self.push(char::from(b"0123456789abcdef"[((value >> (4 * i)) & 0xf) as usize]));
         }
     }
 
     fn word(&mut self, s: &str) -> &mut Self {
-        if self.len > 0 {
-            self.push(b' ');
+        if self.started {
+            self.push(' ');
         }
-        for &b in s.as_bytes() {
-            self.push(b);
+        for c in s.chars() {
+            self.push(c);
         }
         self
     }
 
     fn bits(&mut self, v: f64) -> &mut Self {
-        self.push(b' ');
+        self.push(' ');
         self.hex(v.to_bits(), 16);
         self
     }
@@ -120,17 +144,16 @@ impl Line {
     }
 
     fn send(&mut self) {
-        self.push(b'\n');
-        let text = core::str::from_utf8(&self.buf[..self.len]).unwrap_or("error: line not utf-8\n");
-        send_str(text);
-        self.len = 0;
+        self.push('\n');
+        self.flush();
+        self.started = false;
     }
 }
 
 impl fmt::Write for Line {
     fn write_str(&mut self, s: &str) -> fmt::Result {
-        for &b in s.as_bytes() {
-            self.push(b);
+        for c in s.chars() {
+            self.push(c);
         }
         Ok(())
     }
@@ -239,12 +262,40 @@ fn repaint() {
 
 // ---------------------------------------------------------------- main
 
-fn build(run: &Run) -> Simulator {
-    let params = Parameters { initial_speed: run.initial_rpm * RPM, ..Parameters::default() };
-    match Simulator::new(params) {
+fn params(run: &Run) -> Parameters {
+    Parameters { initial_speed: run.initial_rpm * RPM, ..Parameters::default() }
+}
+
+/// The program's one simulator, built for `run` (not inlined: the
+/// `Result` it comes in stays in this frame, not in `main`'s).
+#[inline(never)]
+fn first(run: &Run) -> Simulator {
+    match Simulator::new(params(run)) {
         Ok(sim) => sim,
         Err(e) => fail(format_args!("{} Simulator::new: {}", run.name, e)),
     }
+}
+
+/// The simulator of `run`, rebuilt in place (no simulator moves through
+/// the stack), at its start.
+fn build(sim: &mut Simulator, run: &Run) {
+    if let Err(e) = sim.rebuild(params(run)) {
+        fail(format_args!("{} Simulator::rebuild: {}", run.name, e));
+    }
+    if let Some(bytes) = run.start {
+        match State::from_bytes(bytes) {
+            Ok(state) => sim.set_state(state),
+            Err(e) => fail(format_args!("{} start state: {}", run.name, e)),
+        }
+    }
+}
+
+fn hex_line(line: &mut Line, tag: &str, name: &str, bytes: &[u8]) {
+    line.word(tag).word(name).word("");
+    for &b in bytes {
+        line.hex(b as u64, 2);
+    }
+    line.send();
 }
 
 fn step(sim: &mut Simulator, run: &Run, k: u32, h: f64) {
@@ -255,34 +306,33 @@ fn step(sim: &mut Simulator, run: &Run, k: u32, h: f64) {
 
 /// Steps `run`, printing the outputs after every step; the final state.
 #[inline(never)]
-fn printed_pass(run: &Run, h: f64, line: &mut Line) -> [u8; State::BYTES] {
-    let mut sim = build(run);
+fn printed_pass(sim: &mut Simulator, run: &Run, h: f64, line: &mut Line) -> [u8; State::BYTES] {
+    build(sim, run);
     line.word("run").word(run.name).bits(run.initial_rpm * RPM).num(STEPS as u64).send();
+    if let Some(bytes) = run.start {
+        hex_line(line, "start", run.name, bytes);
+    }
     outputs_line(line, run.name, 0, run.initial_rpm * RPM, &sim.outputs());
     for k in 1..=STEPS {
-        step(&mut sim, run, k, h);
+        step(sim, run, k, h);
         outputs_line(line, run.name, k, run.speed(k), &sim.outputs());
     }
     let state = sim.state().to_bytes();
-    line.word("state").word(run.name).word("");
-    for b in state {
-        line.hex(b as u64, 2);
-    }
-    line.send();
+    hex_line(line, "state", run.name, &state);
     state
 }
 
-/// Steps `run` again, printing nothing, and times `Simulator::new`, the
+/// Steps `run` again, printing nothing, and times `Simulator::rebuild`, the
 /// first step and the other steps.
 #[inline(never)]
-fn timed_pass(run: &Run, h: f64, printed: &[u8; State::BYTES], line: &mut Line) {
+fn timed_pass(sim: &mut Simulator, run: &Run, h: f64, printed: &[u8; State::BYTES], line: &mut Line) {
     let t0 = ticks();
-    let mut sim = build(run);
+    build(sim, run);
     let t1 = ticks();
-    step(&mut sim, run, 1, h);
+    step(sim, run, 1, h);
     let t2 = ticks();
     for k in 2..=STEPS {
-        step(&mut sim, run, k, h);
+        step(sim, run, k, h);
     }
     let t3 = ticks();
     if &sim.state().to_bytes() != printed {
@@ -295,16 +345,16 @@ fn timed_pass(run: &Run, h: f64, printed: &[u8; State::BYTES], line: &mut Line) 
 /// top of the stack: this function's frame, which holds the simulator,
 /// included).
 #[inline(never)]
-fn stack_pass(run: &Run, h: f64, line: &mut Line) {
+fn stack_pass(sim: &mut Simulator, run: &Run, h: f64, line: &mut Line) {
     repaint();
-    let mut sim = build(run);
+    build(sim, run);
     let s_new = stack_use().0;
     repaint();
-    step(&mut sim, run, 1, h);
+    step(sim, run, 1, h);
     let s_first = stack_use().0;
     repaint();
     for k in 2..=STEPS {
-        step(&mut sim, run, k, h);
+        step(sim, run, k, h);
     }
     let s_rest = stack_use().0;
     line.word("stackphase").word(run.name).num(s_new as u64).num(s_first as u64).num(s_rest as u64).send();
@@ -326,9 +376,11 @@ fn main() -> ! {
     let top = core::ptr::addr_of!(_stack_start) as usize;
     line.word("main sp").num((top - cortex_m::register::msp::read() as usize) as u64).send();
 
+    // The one simulator of the program, rebuilt in place for every run.
+    let mut sim = first(&RUNS[0]);
     for run in RUNS.iter() {
-        let printed = printed_pass(run, h, &mut line);
-        timed_pass(run, h, &printed, &mut line);
+        let printed = printed_pass(&mut sim, run, h, &mut line);
+        timed_pass(&mut sim, run, h, &printed, &mut line);
     }
     // The start-up paint is intact up to here: the peak of the whole program.
     let (used, available) = stack_use();
@@ -338,7 +390,7 @@ fn main() -> ! {
         fail(format_args!("stack overflow: the paint is gone down to the end of .bss ({available} bytes of stack)"));
     }
     for run in RUNS.iter() {
-        stack_pass(run, h, &mut line);
+        stack_pass(&mut sim, run, h, &mut line);
     }
 
     let n = 5_000_000;

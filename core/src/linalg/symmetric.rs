@@ -13,27 +13,29 @@ pub struct Cholesky<const H: usize> {
 }
 
 impl<const H: usize> Cholesky<H> {
-    /// Factorises `a` (only its lower triangle is read); `None` when it is
-    /// not positive definite.
-    pub fn new(a: &[[f64; H]; H]) -> Option<Self> {
-        let mut l = [[0.0; H]; H];
+    /// Factorises `a` in place (only its lower triangle is read); `None`
+    /// when it is not positive definite.
+    pub fn new(mut a: [[f64; H]; H]) -> Option<Self> {
         for i in 0..H {
             for j in 0..=i {
                 let mut sum = a[i][j];
                 for k in 0..j {
-                    sum -= l[i][k] * l[j][k];
+                    sum -= a[i][k] * a[j][k];
                 }
                 if i == j {
                     if !(sum > 0.0 && sum.is_finite()) {
                         return None;
                     }
-                    l[i][i] = sqrt(sum);
+                    a[i][i] = sqrt(sum);
                 } else {
-                    l[i][j] = sum / l[j][j];
+                    a[i][j] = sum / a[j][j];
                 }
             }
+            for v in a[i][i + 1..].iter_mut() {
+                *v = 0.0;
+            }
         }
-        Some(Self { lower: l })
+        Some(Self { lower: a })
     }
 
     /// Solves `L x = b` in place.
@@ -72,13 +74,14 @@ impl<const H: usize> Cholesky<H> {
 const JACOBI_MAX_SWEEPS: usize = 60;
 
 /// Eigenvalues and eigenvectors of the symmetric `a` by the cyclic Jacobi
-/// method: `a = Q diag(λ) Qᵀ` with `Q` orthogonal; returns `λ` and `Qᵀ`
-/// (row `k` is the eigenvector of `λ_k`). Rotations whose angle would not
-/// change the diagonal in double precision are skipped (the usual
-/// threshold), and the sweeps stop when every off-diagonal entry is zero.
-pub fn symmetric_eigen<const H: usize>(mut a: [[f64; H]; H]) -> ([f64; H], [[f64; H]; H]) {
-    let mut qt = [[0.0; H]; H];
+/// method, in place: `a = Q diag(λ) Qᵀ` with `Q` orthogonal; on return the
+/// diagonal of `a` holds `λ` (the rest is zero) and `qt` holds `Qᵀ` (row `k`
+/// is the eigenvector of `λ_k`). Rotations whose angle would not change the
+/// diagonal in double precision are skipped (the usual threshold), and the
+/// sweeps stop when every off-diagonal entry is zero.
+pub fn symmetric_eigen<const H: usize>(a: &mut [[f64; H]; H], qt: &mut [[f64; H]; H]) {
     for (i, row) in qt.iter_mut().enumerate() {
+        *row = [0.0; H];
         row[i] = 1.0;
     }
     for sweep in 0..JACOBI_MAX_SWEEPS {
@@ -125,7 +128,6 @@ pub fn symmetric_eigen<const H: usize>(mut a: [[f64; H]; H]) -> ([f64; H], [[f64
             break;
         }
     }
-    (core::array::from_fn(|k| a[k][k]), qt)
 }
 
 /// The pencil of two symmetric matrices, `A` positive definite: the
@@ -150,21 +152,33 @@ pub struct Pencil<const H: usize> {
 }
 
 impl<const H: usize> Pencil<H> {
+    /// An empty pencil, to be [`Pencil::assign`]ed.
+    pub const EMPTY: Self = Self { vt: [[0.0; H]; H], lambda: [0.0; H] };
+
     /// The pencil `(a, g)`; `None` when `a` is not positive definite.
     pub fn new(a: &[[f64; H]; H], g: &[[f64; H]; H]) -> Option<Self> {
-        let l = Cholesky::new(a)?;
-        // X = L⁻¹ G (columns of G), then C = L⁻¹ Xᵀ = L⁻¹ G L⁻ᵀ.
-        let mut xt = [[0.0; H]; H]; // row j of xt = column j of X
-        for j in 0..H {
-            let mut col = core::array::from_fn(|i| g[i][j]);
-            l.solve_lower(&mut col);
-            xt[j] = col;
+        let mut p = Self::EMPTY;
+        p.assign(a, g).then_some(p)
+    }
+
+    /// Makes `self` the pencil `(a, g)` in place; `false` (and `self`
+    /// unspecified) when `a` is not positive definite.
+    pub fn assign(&mut self, a: &[[f64; H]; H], g: &[[f64; H]; H]) -> bool {
+        let Some(l) = Cholesky::new(*a) else { return false };
+        // Rows of c: first the columns of X = L⁻¹ G (G is symmetric, so its
+        // rows are its columns), transposed to the rows of X, then L⁻¹ of
+        // each: the columns of L⁻¹ Xᵀ = L⁻¹ G L⁻ᵀ = C.
+        let mut c = *g;
+        for row in c.iter_mut() {
+            l.solve_lower(row);
         }
-        let mut c = [[0.0; H]; H]; // row j of c = column j of C
-        for j in 0..H {
-            let mut col = core::array::from_fn(|i| xt[i][j]);
-            l.solve_lower(&mut col);
-            c[j] = col;
+        for i in 0..H {
+            for j in 0..i {
+                (c[i][j], c[j][i]) = (c[j][i], c[i][j]);
+            }
+        }
+        for row in c.iter_mut() {
+            l.solve_lower(row);
         }
         for i in 0..H {
             for j in 0..i {
@@ -173,11 +187,12 @@ impl<const H: usize> Pencil<H> {
                 c[j][i] = m;
             }
         }
-        let (lambda, mut vt) = symmetric_eigen(c);
-        for v in vt.iter_mut() {
+        symmetric_eigen(&mut c, &mut self.vt);
+        for (k, v) in self.vt.iter_mut().enumerate() {
+            self.lambda[k] = c[k][k];
             l.solve_upper(v);
         }
-        Some(Self { vt, lambda })
+        true
     }
 }
 
@@ -263,9 +278,10 @@ mod tests {
 
     #[test]
     fn cholesky_refuses_an_indefinite_matrix_and_jacobi_finds_a_known_spectrum() {
-        assert!(Cholesky::new(&[[1.0, 2.0], [2.0, 1.0]]).is_none());
-        let (lambda, qt) = symmetric_eigen([[2.0, 1.0], [1.0, 2.0]]);
-        let mut l = lambda;
+        assert!(Cholesky::new([[1.0, 2.0], [2.0, 1.0]]).is_none());
+        let (mut a, mut qt) = ([[2.0, 1.0], [1.0, 2.0]], [[0.0; 2]; 2]);
+        symmetric_eigen(&mut a, &mut qt);
+        let mut l = [a[0][0], a[1][1]];
         l.sort_by(f64::total_cmp);
         assert!((l[0] - 1.0).abs() < 1e-15 && (l[1] - 3.0).abs() < 1e-15);
         for k in 0..2 {

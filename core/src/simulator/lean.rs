@@ -65,33 +65,42 @@ struct Operator<const H: usize> {
 }
 
 impl<const H: usize> Operator<H> {
-    fn new(model: &Model<H>, h: f64) -> Result<Self, NewmarkError> {
+    /// No operator yet (`h` is no step length).
+    const EMPTY: Self = Self {
+        h: f64::NAN.to_bits(),
+        coefficients: [0.0; 6],
+        pencil: Pencil::EMPTY,
+        pedestal: [0.0; 2],
+        s: f64::NAN.to_bits(),
+        d: [C::ZERO; H],
+        compliance: NlMatrix::from_array_storage(nalgebra::ArrayStorage([[0.0; N_NONLINEAR]; N_NONLINEAR])),
+    };
+
+    /// Makes this the operator of step length `h`, in place.
+    #[inline(never)] // rare (a new step length), and its temporaries stay out of the step's frame
+    fn prepare(&mut self, model: &Model<H>, h: f64) -> Result<(), NewmarkError> {
+        self.h = f64::NAN.to_bits();
+        self.s = f64::NAN.to_bits();
         let coefficients = model.scheme.coefficients(h);
         let [a0, a1, ..] = coefficients;
         let [alpha, beta] = model.rayleigh;
         let (m, k) = (&model.rotor.mass, &model.rotor.stiffness);
         let (cm, ck) = (a0 + a1 * alpha, 1.0 + a1 * beta);
         let a: [[f64; H]; H] = core::array::from_fn(|j| core::array::from_fn(|i| cm * m[(i, j)] + ck * k[(i, j)]));
-        let pencil = Pencil::new(&a, &model.rotor.gyroscopic.data.0).ok_or(NewmarkError::SingularOperator)?;
+        if !self.pencil.assign(&a, &model.rotor.gyroscopic.data.0) {
+            return Err(NewmarkError::SingularOperator);
+        }
         let p = &model.pedestal;
         let pedestal = p.stiffness.map(|k| a0 * p.mass + a1 * p.damping + k);
         if !pedestal.iter().all(|j| *j > 0.0 && j.is_finite()) {
             return Err(NewmarkError::SingularOperator);
         }
-        let mut op = Self {
-            h: h.to_bits(),
-            coefficients,
-            pencil,
-            pedestal,
-            s: f64::NAN.to_bits(),
-            d: [C::ZERO; H],
-            compliance: NlMatrix::zeros(),
-        };
-        op.set_speed(0.0);
-        Ok(op)
+        (self.coefficients, self.pedestal, self.h) = (coefficients, pedestal, h.to_bits());
+        Ok(())
     }
 
     /// `D(s)` and `S(s)`.
+    #[inline(never)]
     fn set_speed(&mut self, s: f64) {
         if s.to_bits() == self.s {
             return;
@@ -128,18 +137,14 @@ impl<const H: usize> Operator<H> {
 
 /// The simulator's stepping algorithm, with its operator cached for the
 /// last step length and speed (a pure function of them and the parameters).
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub(crate) struct Lean<const H: usize> {
-    operator: Option<Operator<H>>,
+    operator: Operator<H>,
 }
 
 impl<const H: usize> Lean<H> {
-    fn operator(&mut self, model: &Model<H>, h: f64) -> Result<&mut Operator<H>, NewmarkError> {
-        if !matches!(&self.operator, Some(op) if op.h == h.to_bits()) {
-            self.operator = Some(Operator::new(model, h)?);
-        }
-        Ok(self.operator.as_mut().expect("operator just built"))
-    }
+    /// No operator built yet.
+    pub(crate) const EMPTY: Self = Self { operator: Operator::EMPTY };
 }
 
 /// The first `NL` entries of a model-layout vector.
@@ -148,26 +153,33 @@ fn nonlinear<const N: usize>(v: &SVector<f64, N>) -> NlVector {
 }
 
 impl<const N: usize, const H: usize> Engine<N, H> for Lean<H> {
+    #[inline(never)]
     fn advance(
         &mut self,
         model: &Model<H>,
-        k: &Kinematics<N>,
+        k: &mut Kinematics<N>,
         step: &InternalStep,
         lambda: &mut f64,
-    ) -> Result<(Kinematics<N>, StepStats), NewmarkError> {
+    ) -> Result<StepStats, NewmarkError> {
         let InternalStep { h, speed, accel, angle } = *step;
-        let op = self.operator(model, h)?;
+        let op = &mut self.operator;
+        if op.h != h.to_bits() {
+            op.prepare(model, h)?;
+        }
         let [a0, a1, a2, a3, a4, a5] = op.coefficients;
         op.set_speed(a1 * speed + accel);
-        let (u, v, acc) = (&k.displacement, &k.velocity, &k.acceleration);
 
-        // 1. b = F_ext + M_h(x + αy) + βK_h y − iΩ G_h y on the shaft.
-        let (z, zd, zdd) = (pairs::shaft::<N, H>(u), pairs::shaft::<N, H>(v), pairs::shaft::<N, H>(acc));
+        // 1. b = F_ext + M_h(x + αy) + βK_h y − iΩ G_h y on the shaft, with
+        //    Newmark's x = a₀z + a₂ż + a₃z̈, y = a₁z + a₄ż + a₅z̈.
         let [alpha, beta] = model.rayleigh;
         let (mut xm, mut yk, mut yg) = ([C::ZERO; H], [C::ZERO; H], [C::ZERO; H]);
         for i in 0..H {
-            let x = z[i].scale(a0).add(zd[i].scale(a2)).add(zdd[i].scale(a3));
-            let y = z[i].scale(a1).add(zd[i].scale(a4)).add(zdd[i].scale(a5));
+            let p = 2 * pairs::model_pair(i);
+            let combine = |c: [f64; 3], o: usize| {
+                c[0] * k.displacement[p + o] + c[1] * k.velocity[p + o] + c[2] * k.acceleration[p + o]
+            };
+            let x = C::new(combine([a0, a2, a3], 0), combine([a0, a2, a3], 1));
+            let y = C::new(combine([a1, a4, a5], 0), combine([a1, a4, a5], 1));
             xm[i] = x.add(y.scale(alpha));
             yk[i] = y.scale(beta);
             yg[i] = y.scale_i(-speed);
@@ -177,74 +189,75 @@ impl<const N: usize, const H: usize> Engine<N, H> for Lean<H> {
         mul_add(&model.rotor.mass.data.0, &xm, &mut b);
         mul_add(&model.rotor.stiffness.data.0, &yk, &mut b);
         mul_add(&model.rotor.gyroscopic.data.0, &yg, &mut b);
-        // The pedestal: mass, damper, linear support, weight.
+        // The pedestal: mass, damper, weight (its support is in J).
         let ped = &model.pedestal;
-        let (pu, pv, pa) = (pairs::pedestal(u), pairs::pedestal(v), pairs::pedestal(acc));
-        let pe = pairs::pedestal(&ext);
+        let q = 2 * PEDESTAL_PAIR;
         let bp: [f64; 2] = core::array::from_fn(|c| {
-            pe[c]
-                + ped.mass * (a0 * pu[c] + a2 * pv[c] + a3 * pa[c])
-                + ped.damping * (a1 * pu[c] + a4 * pv[c] + a5 * pa[c])
+            let (u, v, a) = (k.displacement[q + c], k.velocity[q + c], k.acceleration[q + c]);
+            ext[q + c] + ped.mass * (a0 * u + a2 * v + a3 * a) + ped.damping * (a1 * u + a4 * v + a5 * a)
         });
 
         // 2. β = Vᵀb and the linear positions of the nonlinear coordinates.
         let vt = &op.pencil.vt;
-        let eigen: [C; H] = core::array::from_fn(|k| {
-            let mut sum = C::ZERO;
-            for (bi, &vi) in b.iter().zip(&vt[k]) {
-                sum = sum.add(bi.scale(vi));
-            }
-            sum
-        });
+        let mut eigen = [C::ZERO; H];
         let mut linear = NlVector::zeros();
-        for (k, (e, d)) in eigen.iter().zip(&op.d).enumerate() {
+        for (kk, (e, d)) in eigen.iter_mut().zip(&op.d).enumerate() {
+            for (bi, &vi) in b.iter().zip(&vt[kk]) {
+                *e = e.add(bi.scale(vi));
+            }
             let eta = d.mul(*e);
             for a in 0..NL_PAIRS {
-                linear[2 * a] += vt[k][a] * eta.re;
-                linear[2 * a + 1] += vt[k][a] * eta.im;
+                linear[2 * a] += vt[kk][a] * eta.re;
+                linear[2 * a + 1] += vt[kk][a] * eta.im;
             }
         }
-        let q = 2 * PEDESTAL_PAIR;
         for c in 0..2 {
             linear[q + c] = bp[c] / op.pedestal[c];
         }
 
-        // 3. The nonlinear forces.
-        let condensed = Condensed {
-            compliance: &op.compliance,
-            linear,
-            start: nonlinear(u),
-            velocity: nonlinear(&(v * -a4 - acc * a5)),
-            a1,
-            speed,
-        };
+        // 3. The nonlinear forces, from Newmark's predictor.
+        let mut velocity = NlVector::zeros();
+        let mut positions = NlVector::zeros();
+        for i in 0..N_NONLINEAR {
+            let (u, v, a) = (k.displacement[i], k.velocity[i], k.acceleration[i]);
+            velocity[i] = -a4 * v - a5 * a;
+            positions[i] = u + h * v + (0.5 * h * h) * a;
+        }
+        let condensed =
+            Condensed { compliance: &op.compliance, linear, start: nonlinear(&k.displacement), velocity, a1, speed };
         let mut stats = StepStats { steps: 1, ..StepStats::default() };
-        let mut positions = nonlinear(&(u + v * h + acc * (0.5 * h * h)));
         let force = condensed.solve(&model.load, &mut positions, lambda, &mut stats)?;
 
-        // 4. z = V D (β + V_Pᵀ F), the pedestal, Newmark's update.
+        // 4. z = V D (β + V_Pᵀ F), the pedestal, then Newmark's update in place.
         let mut shaft = [C::ZERO; H];
-        for (k, (e, d)) in eigen.iter().zip(&op.d).enumerate() {
+        for (kk, (e, d)) in eigen.iter().zip(&op.d).enumerate() {
             let mut g = *e;
             for a in 0..NL_PAIRS {
-                g = g.add(C::new(force[2 * a], force[2 * a + 1]).scale(vt[k][a]));
+                g = g.add(C::new(force[2 * a], force[2 * a + 1]).scale(vt[kk][a]));
             }
             let eta = d.mul(g);
-            for (zi, &vi) in shaft.iter_mut().zip(&vt[k]) {
+            for (zi, &vi) in shaft.iter_mut().zip(&vt[kk]) {
                 *zi = zi.add(eta.scale(vi));
             }
         }
-        let displacement: SVector<f64, N> =
-            pairs::assemble(&shaft, core::array::from_fn(|c| (bp[c] + force[q + c]) / op.pedestal[c]));
-        let du = displacement - u;
-        let next = Kinematics {
-            displacement,
-            velocity: du * a1 - v * a4 - acc * a5,
-            acceleration: du * a0 - v * a2 - acc * a3,
+        let update = |k: &mut Kinematics<N>, i: usize, u: f64| {
+            let du = u - k.displacement[i];
+            let (v, a) = (k.velocity[i], k.acceleration[i]);
+            k.displacement[i] = u;
+            k.velocity[i] = du * a1 - v * a4 - a * a5;
+            k.acceleration[i] = du * a0 - v * a2 - a * a3;
         };
-        if !next.displacement.iter().chain(next.velocity.iter()).all(|v| v.is_finite()) {
+        for (i, z) in shaft.iter().enumerate() {
+            let p = 2 * pairs::model_pair(i);
+            update(k, p, z.re);
+            update(k, p + 1, z.im);
+        }
+        for c in 0..2 {
+            update(k, q + c, (bp[c] + force[q + c]) / op.pedestal[c]);
+        }
+        if !k.displacement.iter().chain(k.velocity.iter()).all(|v| v.is_finite()) {
             return Err(NewmarkError::NotFinite);
         }
-        Ok((next, stats))
+        Ok(stats)
     }
 }

@@ -67,15 +67,16 @@ pub(crate) struct InternalStep {
 
 /// A stepping algorithm: the Newmark–Newton solve of one internal step.
 pub(crate) trait Engine<const N: usize, const H: usize> {
-    /// The kinematics at the end of `step` from `k`, with the rub
-    /// multiplier `lambda` warm-started and updated in place.
+    /// Advances `k` in place to the end of `step`, with the rub multiplier
+    /// `lambda` warm-started and updated in place (on error both are left
+    /// unspecified: the caller restores them).
     fn advance(
         &mut self,
         model: &Model<H>,
-        k: &Kinematics<N>,
+        k: &mut Kinematics<N>,
         step: &InternalStep,
         lambda: &mut f64,
-    ) -> Result<(Kinematics<N>, StepStats), NewmarkError>;
+    ) -> Result<StepStats, NewmarkError>;
 }
 
 impl Simulator<N_DOF> {
@@ -95,7 +96,21 @@ impl<const N: usize, const H: usize> Simulator<N, H> {
         params.validate()?;
         let mut model = Model::healthy(params, model)?;
         let state = model.place_at_rest()?;
-        Ok(Self { model, engine: Lean::default(), state, last_stats: StepStats::default() })
+        Ok(Self { model, engine: Lean::EMPTY, state, last_stats: StepStats::default() })
+    }
+
+    /// Rebuilds this simulator in place for `params` (the same model), as
+    /// [`Simulator::with_model`] would build it; on error it is left as it
+    /// was. A simulator kept in one place (a microcontroller's RAM) is
+    /// rebuilt without moving it.
+    pub fn rebuild(&mut self, params: Parameters) -> Result<(), BuildError> {
+        params.validate()?;
+        let mut model = Model::healthy(params, self.model.rotor)?;
+        self.state = model.place_at_rest()?;
+        self.model = model;
+        self.engine = Lean::EMPTY;
+        self.last_stats = StepStats::default();
+        Ok(())
     }
 
     /// The parameters the simulator was built with.
@@ -192,30 +207,26 @@ fn drive<const N: usize, const H: usize>(
     let h = interval / steps as f64;
     let start = *state;
     let (speed0, accel) = (start.speed, (speed - start.speed) / interval);
-    let mut s = start;
     *last_stats = StepStats::default();
     for k in 1..=steps {
         let speed_k = speed0 + (speed - speed0) * (k as f64 / steps as f64);
-        let phi = s.rotor_angle + 0.5 * h * (s.speed + speed_k);
-        let mut lambda = s.multiplier;
+        let phi = state.rotor_angle + 0.5 * h * (state.speed + speed_k);
         let step = InternalStep { h, speed: speed_k, accel, angle: phi };
-        let (mut next, stats) = engine
-            .advance(model, &s.kinematics, &step, &mut lambda)
-            .map_err(|cause| StepError::Solver { time: s.time + h, cause })?;
-        last_stats.accumulate(stats);
-        let contact_force = model.close_contact(&mut next, h, speed_k, lambda);
-        s = State {
-            kinematics: next,
-            contact_force,
-            rotor_angle: phi.rem_euclid_tau(),
-            speed: speed_k,
-            time: start.time + interval * (k as f64 / steps as f64),
-            multiplier: lambda,
-        };
+        let time = state.time + h;
+        match engine.advance(model, &mut state.kinematics, &step, &mut state.multiplier) {
+            Ok(stats) => last_stats.accumulate(stats),
+            Err(cause) => {
+                *state = start;
+                return Err(StepError::Solver { time, cause });
+            }
+        }
+        state.contact_force = model.close_contact(&mut state.kinematics, h, speed_k, state.multiplier);
+        state.rotor_angle = phi.rem_euclid_tau();
+        state.speed = speed_k;
+        state.time = start.time + interval * (k as f64 / steps as f64);
     }
     // Land exactly on the requested speed.
-    s.speed = speed;
-    *state = s;
+    state.speed = speed;
     Ok(())
 }
 

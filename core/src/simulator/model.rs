@@ -155,6 +155,7 @@ pub(crate) struct Model<const H: usize> {
 impl<const H: usize> Model<H> {
     /// The model of the healthy rotor (oil films, no rub, the pedestal on
     /// its foundation) with `params` (validated) and the shaft `rotor`.
+    #[inline(never)]
     pub(super) fn healthy(params: Parameters, rotor: &'static RotorModel<H>) -> Result<Self, BuildError> {
         let [w1, w2] = rotor.rayleigh_omega;
         let (alpha, beta) = reduced::rayleigh_coefficients(params.rayleigh_xi1, params.rayleigh_xi2, w1, w2);
@@ -221,7 +222,7 @@ impl<const H: usize> Model<H> {
 
     /// `M_h⁻¹` as a Cholesky factorisation.
     pub(super) fn mass_inverse(&self) -> Result<Cholesky<H>, BuildError> {
-        Cholesky::new(&self.rotor.mass.data.0).ok_or(BuildError::SingularMass)
+        Cholesky::new(self.rotor.mass.data.0).ok_or(BuildError::SingularMass)
     }
 
     /// `C_h x = αM_h x + βK_h x`.

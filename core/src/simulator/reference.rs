@@ -35,16 +35,18 @@ impl<const N: usize, const H: usize> Engine<N, H> for Reference<N, H> {
     fn advance(
         &mut self,
         model: &Model<H>,
-        k: &Kinematics<N>,
+        k: &mut Kinematics<N>,
         step: &InternalStep,
         lambda: &mut f64,
-    ) -> Result<(Kinematics<N>, StepStats), NewmarkError> {
+    ) -> Result<StepStats, NewmarkError> {
         let InternalStep { h, speed, accel, angle } = *step;
         if !matches!(&self.operator, Some(op) if op.is_for(h, speed, accel)) {
             self.operator = Some(StepOperator::new(&self.dynamics, model.scheme, h, speed, accel)?);
         }
         let operator = self.operator.as_ref().expect("operator just built");
         let f_ext = model.external_load(angle, speed, accel);
-        model.scheme.step(&self.dynamics, operator, &model.load, k, &f_ext, h, speed, lambda)
+        let (next, stats) = model.scheme.step(&self.dynamics, operator, &model.load, k, &f_ext, h, speed, lambda)?;
+        *k = next;
+        Ok(stats)
     }
 }

@@ -43,6 +43,7 @@ impl<const H: usize> Model<H> {
     /// Centres the casing once, on the healthy rotor's equilibrium (or where
     /// the parameters put it), adds the faults, and returns the rotor at
     /// rest in its static equilibrium at the initial speed.
+    #[inline(never)]
     pub(super) fn place_at_rest<const N: usize>(&mut self) -> Result<State<N>, BuildError> {
         let params = self.params;
         let mut start = Position { shaft: [C::ZERO; H], pedestal: [0.0; 2] };
@@ -73,6 +74,7 @@ impl<const H: usize> Model<H> {
     /// constant `speed`, rotor angle 0 and `λ = 0` (the start of a run):
     /// `M_h z̈ = F − (C_h − iΩG_h) ż − K_h z` on the shaft, likewise on the
     /// pedestal.
+    #[inline(never)]
     fn acceleration<const N: usize>(&self, k: &Kinematics<N>, speed: f64) -> Result<SVector<f64, N>, BuildError> {
         let (u, v) = (&k.displacement, &k.velocity);
         let nonlinear = |x: &SVector<f64, N>| -> NlVector { x.fixed_rows::<N_NONLINEAR>(0).into_owned() };
@@ -109,6 +111,7 @@ impl<const H: usize> Model<H> {
 
     /// The residual `K u − W − P f(u, 0)` of the static equilibrium and the
     /// tangent `∂f/∂q` of the nonlinear load at `u`.
+    #[inline(never)]
     fn static_residual(&self, u: &Position<H>, speed: f64) -> (Position<H>, NlMatrix) {
         let q = u.nonlinear();
         let (f, t) = self.load.step_tangent(&q, &NlVector::zeros(), speed, 0.0, 0.0);
@@ -130,14 +133,13 @@ impl<const H: usize> Model<H> {
     /// the bearing wall, so that `A` is positive definite however small `μ`
     /// gets) and `T' = T + k_s I`, Woodbury's identity gives
     /// `Δ = A⁻¹R + A⁻¹P (I − T' S_A)⁻¹ T' PᵀA⁻¹R`, `S_A = PᵀA⁻¹P`.
+    #[inline(never)]
     fn static_newton_step(&self, r: &Position<H>, t: &NlMatrix, mu: f64) -> Option<Position<H>> {
         let ks = self.params.bearing.wall_stiffness;
         let (m, k) = (&self.rotor.mass, &self.rotor.stiffness);
-        let mut a: [[f64; H]; H] = core::array::from_fn(|j| core::array::from_fn(|i| k[(i, j)] + mu * m[(i, j)]));
-        for (i, row) in a.iter_mut().enumerate().take(NL_PAIRS) {
-            row[i] += ks;
-        }
-        let a = Cholesky::new(&a)?;
+        let a = Cholesky::new(core::array::from_fn(|j| {
+            core::array::from_fn(|i| k[(i, j)] + mu * m[(i, j)] + if i == j && i < NL_PAIRS { ks } else { 0.0 })
+        }))?;
         let p = &self.pedestal;
         let ap: [f64; 2] = core::array::from_fn(|c| p.stiffness[c] + mu * p.mass + ks);
         // A⁻¹R
@@ -148,25 +150,39 @@ impl<const H: usize> Model<H> {
             shaft: core::array::from_fn(|i| C::new(re[i], im[i])),
             pedestal: core::array::from_fn(|c| r.pedestal[c] / ap[c]),
         };
-        // Z = A⁻¹P (one real column per nonlinear pair, the same in x and y)
+        // Z = A⁻¹P: one real column per nonlinear pair, the same in x and y.
         let z: [[f64; H]; NL_PAIRS] = core::array::from_fn(|b| {
             let mut col = core::array::from_fn(|i| if i == b { 1.0 } else { 0.0 });
             a.solve(&mut col);
             col
         });
-        let mut s = NlMatrix::zeros();
-        for a in 0..NL_PAIRS {
-            for b in 0..NL_PAIRS {
-                s[(2 * a, 2 * b)] = z[b][a];
-                s[(2 * a + 1, 2 * b + 1)] = z[b][a];
-            }
-        }
         let q = 2 * PEDESTAL_PAIR;
-        for c in 0..2 {
-            s[(q + c, q + c)] = 1.0 / ap[c];
-        }
-        let tp = t + NlMatrix::identity() * ks;
-        let y = Lu::new(NlMatrix::identity() - tp * s)?.solve(&(tp * delta.nonlinear()));
+        // S_A = PᵀZ: block-diagonal in x and y, the pedestal apart.
+        let s_a = |i: usize, j: usize| {
+            if i >= q || j >= q {
+                if i == j {
+                    1.0 / ap[i - q]
+                } else {
+                    0.0
+                }
+            } else if i % 2 == j % 2 {
+                z[j / 2][i / 2]
+            } else {
+                0.0
+            }
+        };
+        let tp = |i: usize, j: usize| t[(i, j)] + if i == j { ks } else { 0.0 };
+        let w = delta.nonlinear();
+        let capacitance = NlMatrix::from_fn(|i, j| {
+            let ts: f64 = (0..N_NONLINEAR).map(|k| tp(i, k) * s_a(k, j)).sum();
+            if i == j {
+                1.0 - ts
+            } else {
+                -ts
+            }
+        });
+        let rhs = NlVector::from_fn(|i, _| (0..N_NONLINEAR).map(|k| tp(i, k) * w[k]).sum());
+        let y = Lu::new(capacitance)?.solve(&rhs);
         for (b, col) in z.iter().enumerate() {
             let yb = C::new(y[2 * b], y[2 * b + 1]);
             for (d, &zi) in delta.shaft.iter_mut().zip(col) {
@@ -185,6 +201,7 @@ impl<const H: usize> Model<H> {
     /// falls (the shaft floats freely until the film or the wall holds it,
     /// so `K_T` alone is singular at first). Converged when the forces
     /// balance to 1e-10 of the weight.
+    #[inline(never)]
     fn static_equilibrium(&self, speed: f64, start: Position<H>) -> Option<Position<H>> {
         let mut u = start;
         let (mut r, mut t) = self.static_residual(&u, speed);

@@ -94,6 +94,7 @@ impl<const NL: usize> Condensed<'_, NL> {
 
     /// One Newton solve at fixed `lambda`: the force and the factorised
     /// Jacobian last used.
+    #[inline(never)]
     fn newton<L: NonlinearLoad<NL>>(
         &self,
         load: &L,
