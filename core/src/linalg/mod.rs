@@ -19,10 +19,26 @@ pub struct Lu<const N: usize> {
 
 impl<const N: usize> Lu<N> {
     /// Factorises `a`; `None` when a pivot is zero or not finite.
-    pub fn new(mut a: SMatrix<f64, N, N>) -> Option<Self> {
-        let mut pivot = [0; N];
-        // Column j of `a` is `cols[j]`, entry (i, j) is `cols[j][i]`.
-        let cols = &mut a.data.0;
+    pub fn new(a: SMatrix<f64, N, N>) -> Option<Self> {
+        let mut lu = Self { lu: a, pivot: [0; N] };
+        lu.factor().then_some(lu)
+    }
+
+    /// The identity, factorised: storage to [`Lu::refactor`] in place.
+    pub fn identity() -> Self {
+        Self { lu: SMatrix::identity(), pivot: core::array::from_fn(|i| i) }
+    }
+
+    /// Factorises, in place, the matrix that `fill` writes over the present
+    /// one; `false` (and `self` unusable) when a pivot is zero or not finite.
+    pub fn refactor(&mut self, fill: impl FnOnce(&mut SMatrix<f64, N, N>)) -> bool {
+        fill(&mut self.lu);
+        self.factor()
+    }
+
+    fn factor(&mut self) -> bool {
+        // Column j of the matrix is `cols[j]`, entry (i, j) is `cols[j][i]`.
+        let cols = &mut self.lu.data.0;
         for k in 0..N {
             let (mut p, mut best) = (k, 0.0);
             for (i, v) in cols[k].iter().enumerate().skip(k) {
@@ -32,9 +48,9 @@ impl<const N: usize> Lu<N> {
                 }
             }
             if !(best > 0.0 && best.is_finite()) {
-                return None;
+                return false;
             }
-            pivot[k] = p;
+            self.pivot[k] = p;
             if p != k {
                 for col in cols.iter_mut() {
                     col.swap(p, k);
@@ -55,12 +71,18 @@ impl<const N: usize> Lu<N> {
                 }
             }
         }
-        Some(Self { lu: a, pivot })
+        true
     }
 
     /// Solves `A x = b`.
     pub fn solve(&self, b: &SVector<f64, N>) -> SVector<f64, N> {
         let mut x = *b;
+        self.solve_in_place(&mut x);
+        x
+    }
+
+    /// Solves `A x = b` in place of `b`.
+    pub fn solve_in_place(&self, x: &mut SVector<f64, N>) {
         let cols = &self.lu.data.0;
         let v = &mut x.data.0[0];
         for k in 0..N {
@@ -83,7 +105,6 @@ impl<const N: usize> Lu<N> {
                 *xi -= uij * xj;
             }
         }
-        x
     }
 
     /// `A⁻¹`.

@@ -7,12 +7,14 @@
 //! module docs), and on the shaft's complex pairs (module `model`)
 //!
 //! ```text
-//!   J(s) = A − i s G_h,   A = a₀M_h + a₁C_h + K_h,   s = a₁Ω + Ω̇,
+//!   J(s) = A − i s G_h,   A = c_M M_h + c_K K_h,   c_M = a₀ + a₁α,  c_K = 1 + a₁β,
+//!   b = F_ext + M_h x + (C_h − iΩG_h) y,   s = a₁Ω + Ω̇,
 //! ```
 //!
-//! where `A` (symmetric positive definite) depends on the step length
-//! alone and the speed enters only through the scalar `s`. The symmetric
-//! pencil `(A, G_h)` has real eigenvectors `V` with `VᵀAV = I`,
+//! with Newmark's combinations `x = a₀z + a₂ż + a₃z̈`, `y = a₁z + a₄ż + a₅z̈`
+//! of the state. `A` (symmetric positive definite) depends on the step
+//! length alone and the speed enters only through the scalar `s`. The
+//! symmetric pencil `(A, G_h)` has real eigenvectors `V` with `VᵀAV = I`,
 //! `VᵀG_hV = Λ` ([`crate::linalg::Pencil`]), so
 //!
 //! ```text
@@ -22,20 +24,32 @@
 //! exact for every speed and angular acceleration: a run-up costs what a
 //! constant speed does, and nothing depends on the history of the speed
 //! (a restored state continues bit for bit). The pedestal's pair is
-//! uncoupled in `J` (a diagonal). Per step:
+//! uncoupled in `J` (a diagonal).
 //!
-//! 1. `b = F_ext + M_h(x + αy) + βK_h y − iΩ G_h y` from the Newmark
-//!    combinations `x`, `y` of the state: three one-plane products;
-//! 2. `β = Vᵀb`, `q₀ = V_P D β` on the nonlinear pairs, `S = V_P D V_Pᵀ`
-//!    (kept while `s` does not change);
+//! ## The right-hand side in the eigen-coordinates
+//! The step needs `b` only as `e = Vᵀb`. With `C_h = αM_h + βK_h` and
+//! `K_h = (A − c_M M_h)/c_K`, `C_h = α' M_h + (β/c_K) A` with
+//! `α' = α − β c_M/c_K`, and `VᵀG_h = Λ VᵀA`, so
+//!
+//! ```text
+//!   e = (VᵀM_h)(x + α' y) + (β/c_K − iΩΛ)(VᵀA) y + Vᵀ F_ext:
+//! ```
+//!
+//! two one-plane products with the matrices `VᵀM_h` and `VᵀA` kept with the
+//! operator, where `b` itself would take three and `Vᵀb` a fourth. Per step:
+//!
+//! 1. `e` as above (the weight's and the unbalance's part from vectors kept
+//!    with the operator);
+//! 2. `q₀ = V_P D e` on the nonlinear pairs, `S = V_P D V_Pᵀ` (kept while
+//!    `s` does not change);
 //! 3. the condensed Newton of [`crate::stepper::Condensed`] for the
 //!    nonlinear forces `F`;
-//! 4. `z = V D (β + V_Pᵀ F)` and Newmark's velocity and acceleration.
+//! 4. `z = V D (e + V_Pᵀ F)` and Newmark's velocity and acceleration.
 
 use nalgebra::SVector;
 
 use super::model::Model;
-use super::pairs::{self, mul_add, C, NL_PAIRS, PEDESTAL_PAIR};
+use super::pairs::{self, C, NL_PAIRS, PEDESTAL_PAIR};
 use super::{Engine, InternalStep};
 use crate::linalg::Pencil;
 use crate::reduced::N_NONLINEAR;
@@ -54,6 +68,16 @@ struct Operator<const H: usize> {
     coefficients: [f64; 6],
     /// `V` (as `Vᵀ`) and `Λ` of the pencil `(A, G_h)`.
     pencil: Pencil<H>,
+    /// `VᵀM_h`, rows, kg (modal units).
+    vm: [[f64; H]; H],
+    /// `VᵀA`, rows.
+    va: [[f64; H]; H],
+    /// `α'` and `β/c_K`.
+    damping: [f64; 2],
+    /// `g Vᵀw`: the shaft's weight in the eigen-coordinates, N.
+    weight: [f64; H],
+    /// `Vᵀ` of unit forces on the four disc nodes (half the unbalance on each).
+    unbalance: [f64; H],
     /// The pedestal's (diagonal) step operator, x and y, N/m.
     pedestal: [f64; 2],
     /// Bits of the `s` that `d` and `compliance` are for.
@@ -70,6 +94,11 @@ impl<const H: usize> Operator<H> {
         h: f64::NAN.to_bits(),
         coefficients: [0.0; 6],
         pencil: Pencil::EMPTY,
+        vm: [[0.0; H]; H],
+        va: [[0.0; H]; H],
+        damping: [0.0; 2],
+        weight: [0.0; H],
+        unbalance: [0.0; H],
         pedestal: [0.0; 2],
         s: f64::NAN.to_bits(),
         d: [C::ZERO; H],
@@ -90,6 +119,16 @@ impl<const H: usize> Operator<H> {
         if !self.pencil.assign(&a, &model.rotor.gyroscopic.data.0) {
             return Err(NewmarkError::SingularOperator);
         }
+        let vt = &self.pencil.vt;
+        let g = model.params.gravity;
+        for (kk, v) in vt.iter().enumerate() {
+            // Rows of VᵀM_h and VᵀA: vᵀM_h, vᵀA (both symmetric).
+            self.vm[kk] = super::model::mul(m, v);
+            self.va[kk] = core::array::from_fn(|j| (0..H).map(|i| v[i] * a[j][i]).sum());
+            self.weight[kk] = g * (0..H).map(|i| v[i] * model.rotor.weight_per_g[i]).sum::<f64>();
+            self.unbalance[kk] = model.disc_nodes.iter().map(|&n| v[pairs::shaft_pair(n / 2)]).sum();
+        }
+        self.damping = [alpha - beta * cm / ck, beta / ck];
         let p = &model.pedestal;
         let pedestal = p.stiffness.map(|k| a0 * p.mass + a1 * p.damping + k);
         if !pedestal.iter().all(|j| *j > 0.0 && j.is_finite()) {
@@ -169,48 +208,45 @@ impl<const N: usize, const H: usize> Engine<N, H> for Lean<H> {
         let [a0, a1, a2, a3, a4, a5] = op.coefficients;
         op.set_speed(a1 * speed + accel);
 
-        // 1. b = F_ext + M_h(x + αy) + βK_h y − iΩ G_h y on the shaft, with
+        // 1. e = (VᵀM_h)(x + α'y) + (β/c_K − iΩΛ)(VᵀA)y + Vᵀ F_ext, with
         //    Newmark's x = a₀z + a₂ż + a₃z̈, y = a₁z + a₄ż + a₅z̈.
-        let [alpha, beta] = model.rayleigh;
-        let (mut xm, mut yk, mut yg) = ([C::ZERO; H], [C::ZERO; H], [C::ZERO; H]);
+        let [alpha, beta] = op.damping;
+        let (mut xm, mut y) = ([C::ZERO; H], [C::ZERO; H]);
         for i in 0..H {
             let p = 2 * pairs::model_pair(i);
             let combine = |c: [f64; 3], o: usize| {
                 c[0] * k.displacement[p + o] + c[1] * k.velocity[p + o] + c[2] * k.acceleration[p + o]
             };
             let x = C::new(combine([a0, a2, a3], 0), combine([a0, a2, a3], 1));
-            let y = C::new(combine([a1, a4, a5], 0), combine([a1, a4, a5], 1));
-            xm[i] = x.add(y.scale(alpha));
-            yk[i] = y.scale(beta);
-            yg[i] = y.scale_i(-speed);
+            y[i] = C::new(combine([a1, a4, a5], 0), combine([a1, a4, a5], 1));
+            xm[i] = x.add(y[i].scale(alpha));
         }
-        let ext = model.external_load::<N>(angle, speed, accel);
-        let mut b = pairs::shaft::<N, H>(&ext);
-        mul_add(&model.rotor.mass.data.0, &xm, &mut b);
-        mul_add(&model.rotor.stiffness.data.0, &yk, &mut b);
-        mul_add(&model.rotor.gyroscopic.data.0, &yg, &mut b);
-        // The pedestal: mass, damper, weight (its support is in J).
-        let ped = &model.pedestal;
         let q = 2 * PEDESTAL_PAIR;
-        let bp: [f64; 2] = core::array::from_fn(|c| {
-            let (u, v, a) = (k.displacement[q + c], k.velocity[q + c], k.acceleration[q + c]);
-            ext[q + c] + ped.mass * (a0 * u + a2 * v + a3 * a) + ped.damping * (a1 * u + a4 * v + a5 * a)
-        });
-
-        // 2. β = Vᵀb and the linear positions of the nonlinear coordinates.
+        let [ux, uy] = model.unbalance(angle, speed, accel);
         let vt = &op.pencil.vt;
         let mut eigen = [C::ZERO; H];
         let mut linear = NlVector::zeros();
-        for (kk, (e, d)) in eigen.iter_mut().zip(&op.d).enumerate() {
-            for (bi, &vi) in b.iter().zip(&vt[kk]) {
-                *e = e.add(bi.scale(vi));
+        for (kk, e) in eigen.iter_mut().enumerate() {
+            let (mut em, mut ea) = (C::ZERO, C::ZERO);
+            for (j, (&m, &a)) in op.vm[kk].iter().zip(&op.va[kk]).enumerate() {
+                em = em.add(xm[j].scale(m));
+                ea = ea.add(y[j].scale(a));
             }
-            let eta = d.mul(*e);
+            let lambda_k = op.pencil.lambda[kk];
+            let force = C::new(op.unbalance[kk] * ux, op.weight[kk] + op.unbalance[kk] * uy);
+            *e = em.add(ea.mul(C::new(beta, -speed * lambda_k))).add(force);
+            let eta = op.d[kk].mul(*e);
             for a in 0..NL_PAIRS {
                 linear[2 * a] += vt[kk][a] * eta.re;
                 linear[2 * a + 1] += vt[kk][a] * eta.im;
             }
         }
+        // The pedestal: mass, damper, weight (its support is in J).
+        let (ped, weight) = (&model.pedestal, model.pedestal_weight());
+        let bp: [f64; 2] = core::array::from_fn(|c| {
+            let (u, v, a) = (k.displacement[q + c], k.velocity[q + c], k.acceleration[q + c]);
+            weight[c] + ped.mass * (a0 * u + a2 * v + a3 * a) + ped.damping * (a1 * u + a4 * v + a5 * a)
+        });
         for c in 0..2 {
             linear[q + c] = bp[c] / op.pedestal[c];
         }

@@ -45,6 +45,7 @@ struct Laws {
 impl RotorLoad {
     /// The laws at positions `q`, velocities `w`; without their tangents
     /// (left zero) unless `tangents`.
+    #[inline(always)]
     fn laws(&self, q: &NlVector, w: &NlVector, speed: f64, lambda: f64, tangents: bool) -> Laws {
         let film = |x: [f64; 2], v: [f64; 2]| {
             if tangents {
@@ -91,6 +92,13 @@ impl RotorLoad {
     /// matrix (the support's slope too, when `support`).
     fn tangent(laws: &Laws, part: impl Fn(&ForceTangent) -> [[f64; 2]; 2], support: bool) -> NlMatrix {
         let mut t = NlMatrix::zeros();
+        Self::tangent_into(laws, part, support, &mut t);
+        t
+    }
+
+    /// [`RotorLoad::tangent`] into `t`.
+    fn tangent_into(laws: &Laws, part: impl Fn(&ForceTangent) -> [[f64; 2]; 2], support: bool, t: &mut NlMatrix) {
+        t.fill(0.0);
         let mut add = |m: [[f64; 2]; 2], i: usize, j: usize, sign: f64| {
             for a in 0..2 {
                 for b in 0..2 {
@@ -109,7 +117,6 @@ impl RotorLoad {
         if support {
             t[(p + 1, p + 1)] += laws.support.1;
         }
-        t
     }
 }
 
@@ -127,13 +134,22 @@ impl NonlinearLoad<N_NONLINEAR> for RotorLoad {
         Self::forces(&self.laws(q, w, speed, lambda, false))
     }
 
-    fn step_tangent(&self, q: &NlVector, w: &NlVector, speed: f64, lambda: f64, c: f64) -> (NlVector, NlMatrix) {
+    fn step_tangent(
+        &self,
+        q: &NlVector,
+        w: &NlVector,
+        speed: f64,
+        lambda: f64,
+        c: f64,
+        tangent: &mut NlMatrix,
+    ) -> NlVector {
         let laws = self.laws(q, w, speed, lambda, true);
         let combined = |t: &ForceTangent| {
             let (p, v) = (t.d_position, t.d_velocity);
             [[p[0][0] + c * v[0][0], p[0][1] + c * v[0][1]], [p[1][0] + c * v[1][0], p[1][1] + c * v[1][1]]]
         };
-        (Self::forces(&laws), Self::tangent(&laws, combined, true))
+        Self::tangent_into(&laws, combined, true, tangent);
+        Self::forces(&laws)
     }
 
     /// Augmented-Lagrange update of the rub multiplier. The paper's

@@ -195,7 +195,7 @@ fn drive<const N: usize, const H: usize>(
         return Err(StepError::InvalidSpeed(speed));
     }
     // An interval within 1e-9 of a multiple of h is that multiple (so that
-    // 1 ms at h = 50 µs is 20 steps, not 21 for a rounding error).
+    // 1 ms at h = 62.5 µs is 16 steps, not 17 for a rounding error).
     let ratio = interval / model.params.solver.time_step;
     let nearest = libm::round(ratio);
     let steps = if nearest >= 1.0 && libm::fabs(ratio - nearest) <= 1e-9 * ratio { nearest } else { libm::ceil(ratio) };

@@ -146,7 +146,7 @@ pub(crate) struct Model<const H: usize> {
     /// Rayleigh coefficients `(α, β)` of the shaft's damping, 1/s and s.
     pub(crate) rayleigh: [f64; 2],
     pub(crate) pedestal: Pedestal,
-    pub(super) disc_nodes: [usize; 4],
+    pub(crate) disc_nodes: [usize; 4],
     pub(crate) load: RotorLoad,
     pub(crate) scheme: Newmark,
     pub(crate) impact: ImpactConstants<H>,
@@ -211,13 +211,24 @@ impl<const H: usize> Model<H> {
     pub(crate) fn external_load<const N: usize>(&self, phi: f64, speed: f64, accel: f64) -> SVector<f64, N> {
         let g = self.params.gravity;
         let shaft: [C; H] = core::array::from_fn(|i| C::new(0.0, g * self.rotor.weight_per_g[i]));
-        let mut f = pairs::assemble(&shaft, [0.0, -self.pedestal.mass * g]);
-        let [ux, uy] = unbalance_force(0.5 * self.params.unbalance, phi, speed, accel);
+        let mut f = pairs::assemble(&shaft, self.pedestal_weight());
+        let [ux, uy] = self.unbalance(phi, speed, accel);
         for &i in &self.disc_nodes {
             f[i] += ux;
             f[i + 1] += uy;
         }
         f
+    }
+
+    /// The pedestal's weight, N (x, y).
+    pub(crate) fn pedestal_weight(&self) -> [f64; 2] {
+        [0.0, -self.pedestal.mass * self.params.gravity]
+    }
+
+    /// The unbalance force on each of the four disc nodes (half a disc's),
+    /// N, at rotor angle `phi`, speed and acceleration.
+    pub(crate) fn unbalance(&self, phi: f64, speed: f64, accel: f64) -> [f64; 2] {
+        unbalance_force(0.5 * self.params.unbalance, phi, speed, accel)
     }
 
     /// `M_h⁻¹` as a Cholesky factorisation.

@@ -20,6 +20,15 @@ pub(crate) const fn model_pair(k: usize) -> usize {
     }
 }
 
+/// Shaft pair of model pair `p` (not the pedestal's).
+pub(crate) const fn shaft_pair(p: usize) -> usize {
+    if p < PEDESTAL_PAIR {
+        p
+    } else {
+        p - 1
+    }
+}
+
 /// A complex number `re + i im`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(crate) struct C {

@@ -114,7 +114,8 @@ impl<const H: usize> Model<H> {
     #[inline(never)]
     fn static_residual(&self, u: &Position<H>, speed: f64) -> (Position<H>, NlMatrix) {
         let q = u.nonlinear();
-        let (f, t) = self.load.step_tangent(&q, &NlVector::zeros(), speed, 0.0, 0.0);
+        let mut t = NlMatrix::zeros();
+        let f = self.load.step_tangent(&q, &NlVector::zeros(), speed, 0.0, 0.0, &mut t);
         let g = self.params.gravity;
         let mut shaft: [C; H] = core::array::from_fn(|i| C::new(0.0, -g * self.rotor.weight_per_g[i]));
         mul_add(&self.rotor.stiffness.data.0, &u.shaft, &mut shaft);

@@ -111,10 +111,10 @@ pub trait NonlinearLoad<const NL: usize> {
         self.evaluate(q, w, speed, lambda).force
     }
 
-    /// The force and its derivative along a Newmark step, in which the
-    /// velocities follow the positions as `w = c q + const`:
-    /// `T = ∂f/∂q + c ∂f/∂q̇` (the force bit for bit that of
-    /// [`NonlinearLoad::evaluate`]).
+    /// The force and, written into `tangent`, its derivative along a
+    /// Newmark step, in which the velocities follow the positions as
+    /// `w = c q + const`: `T = ∂f/∂q + c ∂f/∂q̇` (the force bit for bit that
+    /// of [`NonlinearLoad::evaluate`]).
     fn step_tangent(
         &self,
         q: &SVector<f64, NL>,
@@ -122,9 +122,11 @@ pub trait NonlinearLoad<const NL: usize> {
         speed: f64,
         lambda: f64,
         c: f64,
-    ) -> (SVector<f64, NL>, SMatrix<f64, NL, NL>) {
+        tangent: &mut SMatrix<f64, NL, NL>,
+    ) -> SVector<f64, NL> {
         let f = self.evaluate(q, w, speed, lambda);
-        (f.force, f.d_position + f.d_velocity * c)
+        *tangent = f.d_position + f.d_velocity * c;
+        f.force
     }
 
     /// Given the converged positions `q` of pass `pass` (1, 2, …) for

@@ -5,14 +5,17 @@
 //!   g(q) = q − q₀ − S f(q, w(q)) = 0,   w(q) = a₁ (q − q_n) + w_p,
 //! ```
 //!
-//! (module [`super`] derives it): `S = PᵀJ⁻¹P` is the step's compliance on
-//! the `NL` nonlinear coordinates and `q₀` their position under the linear
-//! forces alone. The Jacobian `I − S T`, `T = ∂f/∂q + a₁ ∂f/∂w`, is formed
-//! and factorised once, at the predictor, and reused while the iteration
-//! contracts (the chord method: its rate is the change of `T` over the
-//! iteration, a few parts in 10⁵ for a step's motion); only where the
-//! residual does not halve is the Jacobian refreshed at the current point,
-//! with the backtracking line search on `|g|` that contact kinks need.
+//! (derived in the docs of the Newmark stepper): `S = PᵀJ⁻¹P` is the step's
+//! compliance on the `NL` nonlinear coordinates and `q₀` their position
+//! under the linear forces alone. The Jacobian `I − S T`,
+//! `T = ∂f/∂q + a₁ ∂f/∂w`, is formed and factorised once, at the predictor,
+//! and reused while the iteration contracts fast (the chord method: its
+//! rate is the change of `T` over the iteration, a few parts in 10⁵ for a
+//! step's smooth motion). Where a step shrinks the residual less than
+//! tenfold (a kink of a contact law crossed) the Jacobian is refreshed where
+//! the iteration has got to; where the residual grows, a full Newton step
+//! from the last point with the backtracking line search on `|g|` that
+//! contact kinks need.
 //!
 //! Convergence is declared as in the reference algorithm, when the Newton
 //! increment `δ` is below [`NEWTON_TOLERANCE`] in every coordinate; the
@@ -43,29 +46,37 @@ pub struct Condensed<'a, const NL: usize> {
     pub speed: f64,
 }
 
-/// `S T`, skipping the zeros of the (block-sparse) tangent `T`.
-fn product<const NL: usize>(s: &SMatrix<f64, NL, NL>, t: &SMatrix<f64, NL, NL>) -> SMatrix<f64, NL, NL> {
-    let mut out = SMatrix::<f64, NL, NL>::zeros();
-    for j in 0..NL {
-        for k in 0..NL {
-            let tkj = t[(k, j)];
-            if tkj != 0.0 {
-                for i in 0..NL {
-                    out[(i, j)] += s[(i, k)] * tkj;
-                }
-            }
-        }
-    }
-    out
+/// The chord iteration keeps its Jacobian while each step shrinks the
+/// residual at least this much (a fresh Jacobian converges quadratically).
+const CHORD_CONTRACTION: f64 = 0.1;
+
+/// The Newton iteration's matrices, kept in one place.
+struct Work<const NL: usize> {
+    /// `T` of the last evaluation with tangents.
+    tangent: SMatrix<f64, NL, NL>,
+    /// `I − S T`, factorised.
+    jacobian: Lu<NL>,
 }
 
 impl<const NL: usize> Condensed<'_, NL> {
     fn velocity_of(&self, q: &SVector<f64, NL>) -> SVector<f64, NL> {
-        (q - self.start) * self.a1 + self.velocity
+        let mut w = self.velocity;
+        for i in 0..NL {
+            w[i] += self.a1 * (q[i] - self.start[i]);
+        }
+        w
     }
 
+    /// `g = q − q₀ − S f`.
     fn residual(&self, q: &SVector<f64, NL>, f: &SVector<f64, NL>) -> SVector<f64, NL> {
-        q - self.linear - self.compliance * f
+        let mut g = q - self.linear;
+        let s = &self.compliance.data.0;
+        for (col, &fj) in s.iter().zip(&f.data.0[0]) {
+            for (gi, sij) in g.iter_mut().zip(col) {
+                *gi -= sij * fj;
+            }
+        }
+        g
     }
 
     /// The converged nonlinear forces from the predictor `q` (updated in
@@ -78,10 +89,11 @@ impl<const NL: usize> Condensed<'_, NL> {
         lambda: &mut f64,
         stats: &mut StepStats,
     ) -> Result<SVector<f64, NL>, NewmarkError> {
+        let mut work = Work { tangent: SMatrix::zeros(), jacobian: Lu::identity() };
         loop {
             stats.multiplier_passes += 1;
-            let (force, jacobian) = self.newton(load, q, *lambda, stats)?;
-            let compliance = || jacobian.inverse() * self.compliance;
+            let force = self.newton(load, q, *lambda, stats, &mut work)?;
+            let compliance = || work.jacobian.inverse() * self.compliance;
             match load.update_multiplier(q, *lambda, stats.multiplier_passes, compliance) {
                 None => return Ok(force),
                 Some(_) if stats.multiplier_passes >= MULTIPLIER_MAX_PASSES => {
@@ -92,8 +104,39 @@ impl<const NL: usize> Condensed<'_, NL> {
         }
     }
 
-    /// One Newton solve at fixed `lambda`: the force and the factorised
-    /// Jacobian last used.
+    /// The load and its tangent at `q` (into `work`), the Jacobian
+    /// `I − S T` factorised (into `work`); the force.
+    fn linearise<L: NonlinearLoad<NL>>(
+        &self,
+        load: &L,
+        q: &SVector<f64, NL>,
+        lambda: f64,
+        work: &mut Work<NL>,
+    ) -> Result<SVector<f64, NL>, NewmarkError> {
+        let f = load.step_tangent(q, &self.velocity_of(q), self.speed, lambda, self.a1, &mut work.tangent);
+        let (s, t) = (&self.compliance.data.0, &work.tangent.data.0);
+        let factorised = work.jacobian.refactor(|m| {
+            *m = SMatrix::identity();
+            // − S T, skipping the zeros of the (block-sparse) tangent.
+            for (mj, tj) in m.data.0.iter_mut().zip(t) {
+                for (sk, &tkj) in s.iter().zip(tj) {
+                    if tkj != 0.0 {
+                        for (mij, sik) in mj.iter_mut().zip(sk) {
+                            *mij -= sik * tkj;
+                        }
+                    }
+                }
+            }
+        });
+        if factorised {
+            Ok(f)
+        } else {
+            Err(NewmarkError::NewtonDiverged)
+        }
+    }
+
+    /// One Newton solve at fixed `lambda`: the force; `work` keeps the
+    /// factorised Jacobian last used.
     #[inline(never)]
     fn newton<L: NonlinearLoad<NL>>(
         &self,
@@ -101,46 +144,50 @@ impl<const NL: usize> Condensed<'_, NL> {
         q: &mut SVector<f64, NL>,
         lambda: f64,
         stats: &mut StepStats,
-    ) -> Result<(SVector<f64, NL>, Lu<NL>), NewmarkError> {
-        let tangent_at = |q: &SVector<f64, NL>| load.step_tangent(q, &self.velocity_of(q), self.speed, lambda, self.a1);
+        work: &mut Work<NL>,
+    ) -> Result<SVector<f64, NL>, NewmarkError> {
         let force_at = |q: &SVector<f64, NL>| load.force(q, &self.velocity_of(q), self.speed, lambda);
-        let factorise = |t: &SMatrix<f64, NL, NL>| {
-            Lu::new(SMatrix::<f64, NL, NL>::identity() - product(self.compliance, t))
-                .ok_or(NewmarkError::NewtonDiverged)
-        };
-        let (mut f, mut t) = tangent_at(q);
-        let mut jacobian = factorise(&t)?;
+        let finite =
+            |d: &SVector<f64, NL>| if d.iter().all(|v| v.is_finite()) { Ok(()) } else { Err(NewmarkError::NotFinite) };
+        let mut f = self.linearise(load, q, lambda, work)?;
         let mut g = self.residual(q, &f);
         for _ in 0..NEWTON_MAX_ITERATIONS {
             stats.newton_iterations += 1;
-            let delta = jacobian.solve(&g);
-            if !delta.iter().all(|v| v.is_finite()) {
-                return Err(NewmarkError::NotFinite);
-            }
+            let mut delta = g;
+            work.jacobian.solve_in_place(&mut delta);
+            finite(&delta)?;
             if delta.amax() <= NEWTON_TOLERANCE {
                 // f(q − δ) to first order; q then consistent with it.
-                let force = f - t * delta;
+                let force = f - work.tangent * delta;
                 *q = self.linear + self.compliance * force;
-                return Ok((force, jacobian));
+                return Ok(force);
             }
             let mut trial = *q - delta;
             let mut f_trial = force_at(&trial);
             let mut g_trial = self.residual(&trial, &f_trial);
-            if g_trial.norm() <= 0.5 * g.norm() {
-                // Contracting: keep the Jacobian.
+            let (r2, r2_trial) = (g.norm_squared(), g_trial.norm_squared());
+            if r2_trial <= CHORD_CONTRACTION * CHORD_CONTRACTION * r2 {
+                // Contracting fast: keep the Jacobian.
                 (*q, f, g) = (trial, f_trial, g_trial);
                 continue;
             }
-            // Not contracting: a full Newton step from q, with a line search
-            // on |g| (contact laws have kinks where a full step can cycle).
-            t = tangent_at(q).1;
-            jacobian = factorise(&t)?;
-            let delta = jacobian.solve(&g);
-            if !delta.iter().all(|v| v.is_finite()) {
-                return Err(NewmarkError::NotFinite);
+            if r2_trial < r2 {
+                // Converging, but the tangent has changed (a kink crossed):
+                // a fresh Jacobian where the iteration has got to.
+                *q = trial;
+                f = self.linearise(load, q, lambda, work)?;
+                g = self.residual(q, &f);
+                continue;
             }
+            // Diverging: a full Newton step from q, with a line search on
+            // |g| (contact laws have kinks where a full step can cycle).
+            self.linearise(load, q, lambda, work)?;
+            let mut delta = g;
+            work.jacobian.solve_in_place(&mut delta);
+            finite(&delta)?;
             let mut step = 1.0;
-            (trial, f_trial) = (*q - delta, force_at(&(*q - delta)));
+            trial = *q - delta;
+            f_trial = force_at(&trial);
             g_trial = self.residual(&trial, &f_trial);
             while g_trial.norm() > g.norm() && step > 1.0 / 64.0 {
                 step *= 0.5;
@@ -149,8 +196,7 @@ impl<const NL: usize> Condensed<'_, NL> {
                 g_trial = self.residual(&trial, &f_trial);
             }
             *q = trial;
-            (f, t) = tangent_at(q);
-            jacobian = factorise(&t)?;
+            f = self.linearise(load, q, lambda, work)?;
             g = self.residual(q, &f);
         }
         Err(NewmarkError::NewtonDiverged)
