@@ -152,8 +152,11 @@ impl Default for Parameters {
     }
 }
 
-/// Default internal step h, s (see `docs/` for the step-size study).
-pub const DEFAULT_TIME_STEP: f64 = 5e-5;
+/// Default internal step h, s: 1/16 000 s, the longest step that keeps the
+/// accuracy contract (step halving changes ½X, 1X and 2X by < 0.5 % at every
+/// validation speed; the study is in docs/performance.md), and a whole
+/// number of steps in the 3.2 kHz output interval of a run-up.
+pub const DEFAULT_TIME_STEP: f64 = 6.25e-5;
 
 /// A parameter value that makes the model meaningless.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -146,7 +146,7 @@ of the disc surface, smoothed over 1 mm/s. By default the casing is centred on n
 faults-off static equilibrium at 3000 rpm.</li>
 <li>Loads: unbalance of each disc (in phase, along +x at angle 0) and gravity in −y.</li>
 <li>Time stepping: Newmark average acceleration with Newton-Raphson; each communication step is
-split into equal internal steps no longer than <code>solver.time_step</code> (50 µs by default).</li>
+split into equal internal steps no longer than <code>solver.time_step</code> (62.5 µs by default).</li>
 </ul>
 <h2>Co-simulation semantics and assumptions</h2>
 <ul>
