@@ -117,39 +117,39 @@ pub struct Parameters {
 
 impl Default for Parameters {
     fn default() -> Self {
-        Self {
-            unbalance: 156e-6,
-            bearing: BearingParameters {
-                length: 0.010,
-                diameter: 0.020,
-                clearance: 0.3e-3,
-                viscosity: 0.04,
-                wall_stiffness: 1e9,
-            },
-            rub: RubParameters {
-                enabled: true,
-                clearance: 200e-6,
-                stiffness: 2e7,
-                friction: 0.3,
-                tolerance: f64::INFINITY,
-                casing_auto: true,
-                casing_reference_speed: 3000.0 * RPM,
-                casing_centre: [0.0, 0.0],
-            },
-            looseness: LoosenessParameters {
-                enabled: true,
-                foundation_stiffness: 1e9,
-                bolt_stiffness: 8e5,
-                gap: 10e-6,
-            },
-            pedestal: PedestalParameters { mass: 1.0, damping: 2e3 },
-            rayleigh_xi1: 0.02,
-            rayleigh_xi2: 0.02,
-            gravity: 9.81,
-            initial_speed: 0.0,
-            solver: SolverParameters { time_step: DEFAULT_TIME_STEP, beta: 0.25, gamma: 0.5 },
-        }
+        Self::DEFAULT
     }
+}
+
+impl Parameters {
+    /// The defaults (docs/model.md), as a constant.
+    pub const DEFAULT: Self = Self {
+        unbalance: 156e-6,
+        bearing: BearingParameters {
+            length: 0.010,
+            diameter: 0.020,
+            clearance: 0.3e-3,
+            viscosity: 0.04,
+            wall_stiffness: 1e9,
+        },
+        rub: RubParameters {
+            enabled: true,
+            clearance: 200e-6,
+            stiffness: 2e7,
+            friction: 0.3,
+            tolerance: f64::INFINITY,
+            casing_auto: true,
+            casing_reference_speed: 3000.0 * RPM,
+            casing_centre: [0.0, 0.0],
+        },
+        looseness: LoosenessParameters { enabled: true, foundation_stiffness: 1e9, bolt_stiffness: 8e5, gap: 10e-6 },
+        pedestal: PedestalParameters { mass: 1.0, damping: 2e3 },
+        rayleigh_xi1: 0.02,
+        rayleigh_xi2: 0.02,
+        gravity: 9.81,
+        initial_speed: 0.0,
+        solver: SolverParameters { time_step: DEFAULT_TIME_STEP, beta: 0.25, gamma: 0.5 },
+    };
 }
 
 /// Default internal step h, s: 1/16 000 s, the longest step that keeps the

@@ -54,7 +54,7 @@ const N_SCALARS: usize = 3 * N_DOF + 5;
 
 impl<const N: usize> State<N> {
     /// At rest at `u = 0`, angle 0, speed `speed`.
-    pub fn at_rest(speed: f64) -> Self {
+    pub const fn at_rest(speed: f64) -> Self {
         Self { kinematics: Kinematics::zero(), rotor_angle: 0.0, speed, time: 0.0, multiplier: 0.0, contact_force: 0.0 }
     }
 }

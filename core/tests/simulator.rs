@@ -381,3 +381,32 @@ fn assembled_matrices_are_the_committed_reduction() {
         |m: &nalgebra::SMatrix<f64, 26, 26>, r: usize| (0..26).filter(|&c| c != r).all(|c| m[(r, c)] == 0.0);
     assert!([px, py].iter().all(|&r| pedestal_row(&d.mass, r) && pedestal_row(&d.stiffness, r)));
 }
+
+/// A simulator built in place (`new_in`) or rebuilt in place (`rebuild`) is
+/// the one `new` builds, and steps the same bits; a refused parameter
+/// leaves the slot empty and a rebuilt simulator as it was.
+#[test]
+fn simulators_built_in_place_are_the_ones_new_builds() {
+    let p = Parameters { initial_speed: 3000.0 * RPM, ..Parameters::default() };
+    let mut reference = Simulator::new(p).unwrap();
+    let mut slot = None;
+    let in_place = Simulator::new_in(&mut slot, p).unwrap();
+    let mut rebuilt = at_speed(8000.0);
+    rebuilt.rebuild(p).unwrap();
+    for _ in 0..50 {
+        for sim in [&mut reference, &mut *in_place, &mut rebuilt] {
+            sim.step(1e-3, 3100.0 * RPM).unwrap();
+        }
+        let bytes = reference.state().to_bytes();
+        assert_eq!(in_place.state().to_bytes(), bytes);
+        assert_eq!(rebuilt.state().to_bytes(), bytes);
+    }
+    let mut bad = p;
+    bad.bearing.clearance = -1.0;
+    let mut slot = None;
+    assert!(Simulator::new_in(&mut slot, bad).is_err() && slot.is_none());
+    let before = rebuilt.state();
+    assert!(rebuilt.rebuild(bad).is_err());
+    assert_eq!(rebuilt.state(), before);
+    assert_eq!(rebuilt.parameters(), &p);
+}

@@ -266,16 +266,6 @@ fn params(run: &Run) -> Parameters {
     Parameters { initial_speed: run.initial_rpm * RPM, ..Parameters::default() }
 }
 
-/// The program's one simulator, built for `run` (not inlined: the
-/// `Result` it comes in stays in this frame, not in `main`'s).
-#[inline(never)]
-fn first(run: &Run) -> Simulator {
-    match Simulator::new(params(run)) {
-        Ok(sim) => sim,
-        Err(e) => fail(format_args!("{} Simulator::new: {}", run.name, e)),
-    }
-}
-
 /// The simulator of `run`, rebuilt in place (no simulator moves through
 /// the stack), at its start.
 fn build(sim: &mut Simulator, run: &Run) {
@@ -376,11 +366,16 @@ fn main() -> ! {
     let top = core::ptr::addr_of!(_stack_start) as usize;
     line.word("main sp").num((top - cortex_m::register::msp::read() as usize) as u64).send();
 
-    // The one simulator of the program, rebuilt in place for every run.
-    let mut sim = first(&RUNS[0]);
+    // The one simulator of the program, built in place and rebuilt in place
+    // for every run.
+    let mut slot = None;
+    let sim = match Simulator::new_in(&mut slot, params(&RUNS[0])) {
+        Ok(sim) => sim,
+        Err(e) => fail(format_args!("Simulator::new_in: {e}")),
+    };
     for run in RUNS.iter() {
-        let printed = printed_pass(&mut sim, run, h, &mut line);
-        timed_pass(&mut sim, run, h, &printed, &mut line);
+        let printed = printed_pass(sim, run, h, &mut line);
+        timed_pass(sim, run, h, &printed, &mut line);
     }
     // The start-up paint is intact up to here: the peak of the whole program.
     let (used, available) = stack_use();
@@ -390,7 +385,7 @@ fn main() -> ! {
         fail(format_args!("stack overflow: the paint is gone down to the end of .bss ({available} bytes of stack)"));
     }
     for run in RUNS.iter() {
-        stack_pass(&mut sim, run, h, &mut line);
+        stack_pass(sim, run, h, &mut line);
     }
 
     let n = 5_000_000;

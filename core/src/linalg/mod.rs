@@ -24,10 +24,10 @@ impl<const N: usize> Lu<N> {
         lu.factor().then_some(lu)
     }
 
-    /// The identity, factorised: storage to [`Lu::refactor`] in place.
-    pub fn identity() -> Self {
-        Self { lu: SMatrix::identity(), pivot: core::array::from_fn(|i| i) }
-    }
+    /// Storage to [`Lu::refactor`] in place (all zeros: not a factorisation
+    /// to solve with).
+    pub const STORAGE: Self =
+        Self { lu: SMatrix::from_array_storage(nalgebra::ArrayStorage([[0.0; N]; N])), pivot: [0; N] };
 
     /// Factorises, in place, the matrix that `fill` writes over the present
     /// one; `false` (and `self` unusable) when a pivot is zero or not finite.
@@ -37,13 +37,14 @@ impl<const N: usize> Lu<N> {
     }
 
     fn factor(&mut self) -> bool {
-        // Column j of the matrix is `cols[j]`, entry (i, j) is `cols[j][i]`.
-        let cols = &mut self.lu.data.0;
+        // Column j of the matrix is `a[j]`, entry (i, j) is `a[j][i]`.
+        let a = &mut self.lu.data.0;
         for k in 0..N {
             let (mut p, mut best) = (k, 0.0);
-            for (i, v) in cols[k].iter().enumerate().skip(k) {
-                if v.abs() > best {
-                    best = v.abs();
+            for i in k..N {
+                let v = a[k][i].abs();
+                if v > best {
+                    best = v;
                     p = i;
                 }
             }
@@ -52,21 +53,20 @@ impl<const N: usize> Lu<N> {
             }
             self.pivot[k] = p;
             if p != k {
-                for col in cols.iter_mut() {
+                for col in a.iter_mut() {
                     col.swap(p, k);
                 }
             }
-            let d = cols[k][k];
-            for v in cols[k][k + 1..].iter_mut() {
-                *v /= d;
+            let d = a[k][k];
+            for i in k + 1..N {
+                a[k][i] /= d;
             }
-            let (left, right) = cols.split_at_mut(k + 1);
-            let l = &left[k];
-            for col in right.iter_mut() {
+            let l = a[k];
+            for col in a[k + 1..].iter_mut() {
                 let akj = col[k];
                 if akj != 0.0 {
-                    for (x, li) in col[k + 1..].iter_mut().zip(&l[k + 1..]) {
-                        *x -= li * akj;
+                    for i in k + 1..N {
+                        col[i] -= l[i] * akj;
                     }
                 }
             }
@@ -83,26 +83,26 @@ impl<const N: usize> Lu<N> {
 
     /// Solves `A x = b` in place of `b`.
     pub fn solve_in_place(&self, x: &mut SVector<f64, N>) {
-        let cols = &self.lu.data.0;
+        let a = &self.lu.data.0;
         let v = &mut x.data.0[0];
         for k in 0..N {
             v.swap(k, self.pivot[k]);
         }
-        // Forward (unit lower), column-oriented.
+        // Forward (unit lower), column by column.
         for j in 0..N {
             let xj = v[j];
             if xj != 0.0 {
-                for (xi, lij) in v[j + 1..].iter_mut().zip(&cols[j][j + 1..]) {
-                    *xi -= lij * xj;
+                for i in j + 1..N {
+                    v[i] -= a[j][i] * xj;
                 }
             }
         }
-        // Backward (upper), column-oriented.
+        // Backward (upper), column by column.
         for j in (0..N).rev() {
-            v[j] /= cols[j][j];
+            v[j] /= a[j][j];
             let xj = v[j];
-            for (xi, uij) in v[..j].iter_mut().zip(&cols[j][..j]) {
-                *xi -= uij * xj;
+            for i in 0..j {
+                v[i] -= a[j][i] * xj;
             }
         }
     }

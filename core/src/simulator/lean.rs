@@ -53,7 +53,7 @@ use super::pairs::{self, C, NL_PAIRS, PEDESTAL_PAIR};
 use super::{Engine, InternalStep};
 use crate::linalg::Pencil;
 use crate::reduced::N_NONLINEAR;
-use crate::stepper::{Condensed, Kinematics, NewmarkError, StepStats};
+use crate::stepper::{Condensed, Kinematics, NewmarkError, NewtonWork, StepStats};
 
 type NlMatrix = nalgebra::SMatrix<f64, N_NONLINEAR, N_NONLINEAR>;
 type NlVector = SVector<f64, N_NONLINEAR>;
@@ -179,11 +179,19 @@ impl<const H: usize> Operator<H> {
 #[derive(Clone, Debug)]
 pub(crate) struct Lean<const H: usize> {
     operator: Operator<H>,
+    /// The Newton iteration's scratch (no state: written before read).
+    work: NewtonWork<N_NONLINEAR>,
 }
 
 impl<const H: usize> Lean<H> {
     /// No operator built yet.
-    pub(crate) const EMPTY: Self = Self { operator: Operator::EMPTY };
+    pub(crate) const NEW: Self = Self { operator: Operator::EMPTY, work: NewtonWork::NEW };
+
+    /// Forgets the operator (it is built again at the next step).
+    pub(crate) fn reset(&mut self) {
+        self.operator.h = f64::NAN.to_bits();
+        self.operator.s = f64::NAN.to_bits();
+    }
 }
 
 /// The first `NL` entries of a model-layout vector.
@@ -201,7 +209,7 @@ impl<const N: usize, const H: usize> Engine<N, H> for Lean<H> {
         lambda: &mut f64,
     ) -> Result<StepStats, NewmarkError> {
         let InternalStep { h, speed, accel, angle } = *step;
-        let op = &mut self.operator;
+        let (op, work) = (&mut self.operator, &mut self.work);
         if op.h != h.to_bits() {
             op.prepare(model, h)?;
         }
@@ -211,30 +219,27 @@ impl<const N: usize, const H: usize> Engine<N, H> for Lean<H> {
         // 1. e = (VᵀM_h)(x + α'y) + (β/c_K − iΩΛ)(VᵀA)y + Vᵀ F_ext, with
         //    Newmark's x = a₀z + a₂ż + a₃z̈, y = a₁z + a₄ż + a₅z̈.
         let [alpha, beta] = op.damping;
-        let (mut xm, mut y) = ([C::ZERO; H], [C::ZERO; H]);
-        for i in 0..H {
+        let combine = |i: usize, c: [f64; 3]| {
             let p = 2 * pairs::model_pair(i);
-            let combine = |c: [f64; 3], o: usize| {
-                c[0] * k.displacement[p + o] + c[1] * k.velocity[p + o] + c[2] * k.acceleration[p + o]
-            };
-            let x = C::new(combine([a0, a2, a3], 0), combine([a0, a2, a3], 1));
-            y[i] = C::new(combine([a1, a4, a5], 0), combine([a1, a4, a5], 1));
-            xm[i] = x.add(y[i].scale(alpha));
-        }
+            let at = |o: usize| c[0] * k.displacement[p + o] + c[1] * k.velocity[p + o] + c[2] * k.acceleration[p + o];
+            C::new(at(0), at(1))
+        };
+        let y: [C; H] = core::array::from_fn(|i| combine(i, [a1, a4, a5]));
+        let xm: [C; H] = core::array::from_fn(|i| combine(i, [a0, a2, a3]).add(y[i].scale(alpha)));
         let q = 2 * PEDESTAL_PAIR;
         let [ux, uy] = model.unbalance(angle, speed, accel);
         let vt = &op.pencil.vt;
-        let mut eigen = [C::ZERO; H];
-        let mut linear = NlVector::zeros();
-        for (kk, e) in eigen.iter_mut().enumerate() {
+        let eigen: [C; H] = core::array::from_fn(|kk| {
             let (mut em, mut ea) = (C::ZERO, C::ZERO);
-            for (j, (&m, &a)) in op.vm[kk].iter().zip(&op.va[kk]).enumerate() {
-                em = em.add(xm[j].scale(m));
-                ea = ea.add(y[j].scale(a));
+            for j in 0..H {
+                em = em.add(xm[j].scale(op.vm[kk][j]));
+                ea = ea.add(y[j].scale(op.va[kk][j]));
             }
-            let lambda_k = op.pencil.lambda[kk];
             let force = C::new(op.unbalance[kk] * ux, op.weight[kk] + op.unbalance[kk] * uy);
-            *e = em.add(ea.mul(C::new(beta, -speed * lambda_k))).add(force);
+            em.add(ea.mul(C::new(beta, -speed * op.pencil.lambda[kk]))).add(force)
+        });
+        let mut linear = NlVector::zeros();
+        for (kk, e) in eigen.iter().enumerate() {
             let eta = op.d[kk].mul(*e);
             for a in 0..NL_PAIRS {
                 linear[2 * a] += vt[kk][a] * eta.re;
@@ -259,23 +264,27 @@ impl<const N: usize, const H: usize> Engine<N, H> for Lean<H> {
             velocity[i] = -a4 * v - a5 * a;
             positions[i] = u + h * v + (0.5 * h * h) * a;
         }
+        let start = nonlinear(&k.displacement);
         let condensed =
-            Condensed { compliance: &op.compliance, linear, start: nonlinear(&k.displacement), velocity, a1, speed };
+            Condensed { compliance: &op.compliance, linear: &linear, start: &start, velocity: &velocity, a1, speed };
         let mut stats = StepStats { steps: 1, ..StepStats::default() };
-        let force = condensed.solve(&model.load, &mut positions, lambda, &mut stats)?;
+        let force = condensed.solve(&model.load, &mut positions, lambda, &mut stats, work)?;
 
         // 4. z = V D (β + V_Pᵀ F), the pedestal, then Newmark's update in place.
-        let mut shaft = [C::ZERO; H];
-        for (kk, (e, d)) in eigen.iter().zip(&op.d).enumerate() {
-            let mut g = *e;
+        let eta: [C; H] = core::array::from_fn(|kk| {
+            let mut g = eigen[kk];
             for a in 0..NL_PAIRS {
                 g = g.add(C::new(force[2 * a], force[2 * a + 1]).scale(vt[kk][a]));
             }
-            let eta = d.mul(g);
-            for (zi, &vi) in shaft.iter_mut().zip(&vt[kk]) {
-                *zi = zi.add(eta.scale(vi));
+            op.d[kk].mul(g)
+        });
+        let shaft: [C; H] = core::array::from_fn(|i| {
+            let mut z = C::ZERO;
+            for (e, v) in eta.iter().zip(vt) {
+                z = z.add(e.scale(v[i]));
             }
-        }
+            z
+        });
         let update = |k: &mut Kinematics<N>, i: usize, u: f64| {
             let du = u - k.displacement[i];
             let (v, a) = (k.velocity[i], k.acceleration[i]);

@@ -85,6 +85,25 @@ impl Simulator<N_DOF> {
     pub fn new(params: Parameters) -> Result<Self, BuildError> {
         Self::with_model(params, RotorModel::reduced())
     }
+
+    /// [`Simulator::new`] in place, into `slot` (left `None` on error):
+    /// nothing the size of a simulator passes through the stack, which a
+    /// microcontroller's RAM would feel (the value returned by `new` is
+    /// moved through its callers' frames).
+    pub fn new_in(slot: &mut Option<Self>, params: Parameters) -> Result<&mut Self, BuildError> {
+        const SHELL: Simulator = Simulator {
+            model: Model::SHELL,
+            engine: Lean::NEW,
+            state: State::at_rest(0.0),
+            last_stats: StepStats { steps: 0, newton_iterations: 0, multiplier_passes: 0 },
+        };
+        let sim = slot.insert(SHELL);
+        if let Err(e) = sim.rebuild(params) {
+            *slot = None;
+            return Err(e);
+        }
+        Ok(slot.as_mut().expect("just built"))
+    }
 }
 
 impl<const N: usize, const H: usize> Simulator<N, H> {
@@ -96,7 +115,7 @@ impl<const N: usize, const H: usize> Simulator<N, H> {
         params.validate()?;
         let mut model = Model::healthy(params, model)?;
         let state = model.place_at_rest()?;
-        Ok(Self { model, engine: Lean::EMPTY, state, last_stats: StepStats::default() })
+        Ok(Self { model, engine: Lean::NEW, state, last_stats: StepStats::default() })
     }
 
     /// Rebuilds this simulator in place for `params` (the same model), as
@@ -108,7 +127,7 @@ impl<const N: usize, const H: usize> Simulator<N, H> {
         let mut model = Model::healthy(params, self.model.rotor)?;
         self.state = model.place_at_rest()?;
         self.model = model;
-        self.engine = Lean::EMPTY;
+        self.engine.reset();
         self.last_stats = StepStats::default();
         Ok(())
     }

@@ -7,4 +7,4 @@ pub use newmark::{
     Kinematics, LinearDynamics, Newmark, NewmarkError, NonlinearForce, NonlinearLoad, StepOperator, StepStats,
     MULTIPLIER_MAX_PASSES, NEWTON_MAX_ITERATIONS, NEWTON_TOLERANCE,
 };
-pub use newton::Condensed;
+pub use newton::{Condensed, NewtonWork};

@@ -83,8 +83,11 @@ pub struct Kinematics<const N: usize> {
 
 impl<const N: usize> Kinematics<N> {
     /// At rest at `u = 0`.
-    pub fn zero() -> Self {
-        Self { displacement: SVector::zeros(), velocity: SVector::zeros(), acceleration: SVector::zeros() }
+    pub const fn zero() -> Self {
+        const fn zeros<const N: usize>() -> SVector<f64, N> {
+            SVector::from_array_storage(nalgebra::ArrayStorage([[0.0; N]; 1]))
+        }
+        Self { displacement: zeros(), velocity: zeros(), acceleration: zeros() }
     }
 }
 

@@ -35,11 +35,11 @@ pub struct Condensed<'a, const NL: usize> {
     /// `S`, the compliance of the nonlinear coordinates, m/N.
     pub compliance: &'a SMatrix<f64, NL, NL>,
     /// `q₀`, m.
-    pub linear: SVector<f64, NL>,
+    pub linear: &'a SVector<f64, NL>,
     /// `q_n`, the positions at the start of the step, m.
-    pub start: SVector<f64, NL>,
+    pub start: &'a SVector<f64, NL>,
     /// `w_p`, the velocities at `q = q_n`, m/s.
-    pub velocity: SVector<f64, NL>,
+    pub velocity: &'a SVector<f64, NL>,
     /// `a₁`, 1/s.
     pub a1: f64,
     /// Speed, rad/s.
@@ -50,49 +50,81 @@ pub struct Condensed<'a, const NL: usize> {
 /// residual at least this much (a fresh Jacobian converges quadratically).
 const CHORD_CONTRACTION: f64 = 0.1;
 
-/// The Newton iteration's matrices, kept in one place.
-struct Work<const NL: usize> {
+/// A point of the iteration: positions, force there, residual.
+#[derive(Clone, Copy, Debug)]
+struct Point<const NL: usize> {
+    q: SVector<f64, NL>,
+    f: SVector<f64, NL>,
+    g: SVector<f64, NL>,
+}
+
+/// The Newton iteration's scratch: every part is written before it is
+/// read, so one kept with the caller (not cleared per step) changes
+/// nothing but the cost.
+#[derive(Clone, Copy, Debug)]
+pub struct NewtonWork<const NL: usize> {
     /// `T` of the last evaluation with tangents.
     tangent: SMatrix<f64, NL, NL>,
     /// `I − S T`, factorised.
     jacobian: Lu<NL>,
+    /// The present point of the iteration and a trial (the two swap).
+    points: [Point<NL>; 2],
 }
 
-impl<const NL: usize> Condensed<'_, NL> {
-    fn velocity_of(&self, q: &SVector<f64, NL>) -> SVector<f64, NL> {
-        let mut w = self.velocity;
-        for i in 0..NL {
-            w[i] += self.a1 * (q[i] - self.start[i]);
+impl<const NL: usize> NewtonWork<NL> {
+    /// Fresh scratch (a constant: it can be placed without a temporary).
+    pub const NEW: Self = {
+        let zero = SVector::from_array_storage(nalgebra::ArrayStorage([[0.0; NL]; 1]));
+        let point = Point { q: zero, f: zero, g: zero };
+        Self {
+            tangent: SMatrix::from_array_storage(nalgebra::ArrayStorage([[0.0; NL]; NL])),
+            jacobian: Lu::STORAGE,
+            points: [point; 2],
         }
-        w
+    };
+}
+
+type Work<const NL: usize> = NewtonWork<NL>;
+
+impl<const NL: usize> Condensed<'_, NL> {
+    /// `w(q) = w_p + a₁ (q − q_n)`.
+    fn velocity_of(&self, q: &SVector<f64, NL>) -> SVector<f64, NL> {
+        SVector::from_fn(|i, _| self.velocity[i] + self.a1 * (q[i] - self.start[i]))
     }
 
-    /// `g = q − q₀ − S f`.
-    fn residual(&self, q: &SVector<f64, NL>, f: &SVector<f64, NL>) -> SVector<f64, NL> {
-        let mut g = q - self.linear;
+    /// `g = q − q₀ − S f`, each entry accumulated in the order of `f`.
+    fn residual_into(&self, x: &mut Point<NL>) {
         let s = &self.compliance.data.0;
-        for (col, &fj) in s.iter().zip(&f.data.0[0]) {
-            for (gi, sij) in g.iter_mut().zip(col) {
-                *gi -= sij * fj;
+        for i in 0..NL {
+            let mut gi = x.q[i] - self.linear[i];
+            for j in 0..NL {
+                gi -= s[j][i] * x.f[j];
             }
+            x.g[i] = gi;
         }
-        g
+    }
+
+    /// The point at `q` with the force alone.
+    fn point<L: NonlinearLoad<NL>>(&self, load: &L, q: SVector<f64, NL>, lambda: f64, x: &mut Point<NL>) {
+        x.q = q;
+        x.f = load.force(&q, &self.velocity_of(&q), self.speed, lambda);
+        self.residual_into(x);
     }
 
     /// The converged nonlinear forces from the predictor `q` (updated in
     /// place to the converged positions), with the multiplier passes of
-    /// the load (`lambda` warm-started and updated).
+    /// the load (`lambda` warm-started and updated), in the scratch `work`.
     pub fn solve<L: NonlinearLoad<NL>>(
         &self,
         load: &L,
         q: &mut SVector<f64, NL>,
         lambda: &mut f64,
         stats: &mut StepStats,
+        work: &mut NewtonWork<NL>,
     ) -> Result<SVector<f64, NL>, NewmarkError> {
-        let mut work = Work { tangent: SMatrix::zeros(), jacobian: Lu::identity() };
         loop {
             stats.multiplier_passes += 1;
-            let force = self.newton(load, q, *lambda, stats, &mut work)?;
+            let force = self.newton(load, q, *lambda, stats, work)?;
             let compliance = || work.jacobian.inverse() * self.compliance;
             match load.update_multiplier(q, *lambda, stats.multiplier_passes, compliance) {
                 None => return Ok(force),
@@ -104,32 +136,37 @@ impl<const NL: usize> Condensed<'_, NL> {
         }
     }
 
-    /// The load and its tangent at `q` (into `work`), the Jacobian
-    /// `I − S T` factorised (into `work`); the force.
-    fn linearise<L: NonlinearLoad<NL>>(
+    /// The load and its tangent at the point `at` of `work` (its force and
+    /// residual, the tangent) and the Jacobian `I − S T` factorised, all
+    /// into `work`.
+    fn linearise_at<L: NonlinearLoad<NL>>(
         &self,
         load: &L,
-        q: &SVector<f64, NL>,
         lambda: f64,
+        at: usize,
         work: &mut Work<NL>,
-    ) -> Result<SVector<f64, NL>, NewmarkError> {
-        let f = load.step_tangent(q, &self.velocity_of(q), self.speed, lambda, self.a1, &mut work.tangent);
+    ) -> Result<(), NewmarkError> {
+        let x = &mut work.points[at];
+        x.f = load.step_tangent(&x.q, &self.velocity_of(&x.q), self.speed, lambda, self.a1, &mut work.tangent);
+        self.residual_into(x);
         let (s, t) = (&self.compliance.data.0, &work.tangent.data.0);
         let factorised = work.jacobian.refactor(|m| {
-            *m = SMatrix::identity();
-            // − S T, skipping the zeros of the (block-sparse) tangent.
-            for (mj, tj) in m.data.0.iter_mut().zip(t) {
+            // Column j: e_j − S T_j, skipping the zeros of the block-sparse T.
+            for (j, (mj, tj)) in m.data.0.iter_mut().zip(t).enumerate() {
+                let mut col = [0.0; NL];
+                col[j] = 1.0;
                 for (sk, &tkj) in s.iter().zip(tj) {
                     if tkj != 0.0 {
-                        for (mij, sik) in mj.iter_mut().zip(sk) {
-                            *mij -= sik * tkj;
+                        for i in 0..NL {
+                            col[i] -= sk[i] * tkj;
                         }
                     }
                 }
+                *mj = col;
             }
         });
         if factorised {
-            Ok(f)
+            Ok(())
         } else {
             Err(NewmarkError::NewtonDiverged)
         }
@@ -146,58 +183,52 @@ impl<const NL: usize> Condensed<'_, NL> {
         stats: &mut StepStats,
         work: &mut Work<NL>,
     ) -> Result<SVector<f64, NL>, NewmarkError> {
-        let force_at = |q: &SVector<f64, NL>| load.force(q, &self.velocity_of(q), self.speed, lambda);
         let finite =
             |d: &SVector<f64, NL>| if d.iter().all(|v| v.is_finite()) { Ok(()) } else { Err(NewmarkError::NotFinite) };
-        let mut f = self.linearise(load, q, lambda, work)?;
-        let mut g = self.residual(q, &f);
+        let (mut at, mut trial) = (0, 1);
+        work.points[at].q = *q;
+        self.linearise_at(load, lambda, at, work)?;
         for _ in 0..NEWTON_MAX_ITERATIONS {
             stats.newton_iterations += 1;
-            let mut delta = g;
+            let mut delta = work.points[at].g;
             work.jacobian.solve_in_place(&mut delta);
             finite(&delta)?;
             if delta.amax() <= NEWTON_TOLERANCE {
                 // f(q − δ) to first order; q then consistent with it.
-                let force = f - work.tangent * delta;
+                let force = work.points[at].f - work.tangent * delta;
                 *q = self.linear + self.compliance * force;
                 return Ok(force);
             }
-            let mut trial = *q - delta;
-            let mut f_trial = force_at(&trial);
-            let mut g_trial = self.residual(&trial, &f_trial);
-            let (r2, r2_trial) = (g.norm_squared(), g_trial.norm_squared());
+            let q_trial = work.points[at].q - delta;
+            self.point(load, q_trial, lambda, &mut work.points[trial]);
+            let (r2, r2_trial) = (work.points[at].g.norm_squared(), work.points[trial].g.norm_squared());
             if r2_trial <= CHORD_CONTRACTION * CHORD_CONTRACTION * r2 {
                 // Contracting fast: keep the Jacobian.
-                (*q, f, g) = (trial, f_trial, g_trial);
+                (at, trial) = (trial, at);
                 continue;
             }
             if r2_trial < r2 {
                 // Converging, but the tangent has changed (a kink crossed):
                 // a fresh Jacobian where the iteration has got to.
-                *q = trial;
-                f = self.linearise(load, q, lambda, work)?;
-                g = self.residual(q, &f);
+                (at, trial) = (trial, at);
+                self.linearise_at(load, lambda, at, work)?;
                 continue;
             }
             // Diverging: a full Newton step from q, with a line search on
             // |g| (contact laws have kinks where a full step can cycle).
-            self.linearise(load, q, lambda, work)?;
-            let mut delta = g;
+            self.linearise_at(load, lambda, at, work)?;
+            let mut delta = work.points[at].g;
             work.jacobian.solve_in_place(&mut delta);
             finite(&delta)?;
             let mut step = 1.0;
-            trial = *q - delta;
-            f_trial = force_at(&trial);
-            g_trial = self.residual(&trial, &f_trial);
-            while g_trial.norm() > g.norm() && step > 1.0 / 64.0 {
+            let start = work.points[at].q;
+            self.point(load, start - delta, lambda, &mut work.points[trial]);
+            while work.points[trial].g.norm() > work.points[at].g.norm() && step > 1.0 / 64.0 {
                 step *= 0.5;
-                trial = *q - delta * step;
-                f_trial = force_at(&trial);
-                g_trial = self.residual(&trial, &f_trial);
+                self.point(load, start - delta * step, lambda, &mut work.points[trial]);
             }
-            *q = trial;
-            f = self.linearise(load, q, lambda, work)?;
-            g = self.residual(q, &f);
+            (at, trial) = (trial, at);
+            self.linearise_at(load, lambda, at, work)?;
         }
         Err(NewmarkError::NewtonDiverged)
     }
