@@ -33,9 +33,10 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 M7_FLAGS = '["-C","target-cpu=cortex-m7","-C","target-feature=+fp-armv8d16"]'
+# (key, name, QEMU machine, cpu, cargo profile, target dir, extra cargo arguments)
 VARIANTS = [
-    ("m4f", "Cortex-M4F", "mps2-an386", "cortex-m4", "target", []),
-    ("m7", "Cortex-M7 FPv5-D16", "mps2-an500", "cortex-m7", "target/m7",
+    ("m4f", "Cortex-M4F", "mps2-an386", "cortex-m4", "release", "target", []),
+    ("m7", "Cortex-M7 FPv5-D16", "mps2-an500", "cortex-m7", "m7", "target/m7",
      ["--config", f"target.thumbv7em-none-eabihf.rustflags={M7_FLAGS}"]),
 ]
 QEMU = ["-nographic", "-monitor", "none", "-serial", "none",
@@ -52,12 +53,12 @@ def measure(say):
     with open(os.path.join(HERE, "memory.x")) as f:
         ram_budget = int(re.search(r"RAM\s*:.*LENGTH\s*=\s*(\d+)K", f.read()).group(1)) * 1024
     result = {"ram_bytes": {}, "flash_bytes": {}, "stack_bytes": {}, "ram_budget_bytes": ram_budget}
-    for key, name, machine, cpu, tdir, extra in VARIANTS:
+    for key, name, machine, cpu, profile, tdir, extra in VARIANTS:
         say(f"== {name} on QEMU {machine}")
-        build = ["cargo", "build", "--release", "--target-dir", tdir] + extra
+        build = ["cargo", "build", "--profile", profile, "--target-dir", tdir] + extra
         say("  $ " + " ".join(["cd", "embedded", "&&"] + [a if '"' not in a else f"'{a}'" for a in build]))
         subprocess.run(build, cwd=HERE, check=True, stderr=subprocess.DEVNULL, stdout=subprocess.DEVNULL)
-        elf = os.path.join(tdir, "thumbv7em-none-eabihf/release/rotorbed-embedded")
+        elf = os.path.join(tdir, "thumbv7em-none-eabihf", profile, "rotorbed-embedded")
         sec = {}
         if size_tool:
             say(f"  $ {os.path.basename(size_tool)} -A {elf}")

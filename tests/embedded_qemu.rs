@@ -23,6 +23,8 @@ struct Variant {
     cpu: &'static str,
     /// Extra rustflags (merged with embedded/.cargo/config.toml's).
     rustflags: &'static [&'static str],
+    /// Cargo profile of embedded/Cargo.toml.
+    profile: &'static str,
     target_dir: &'static str,
     /// SCB CPUID with the revision nibble masked.
     cpuid: u32,
@@ -34,6 +36,7 @@ const VARIANTS: [Variant; 2] = [
         machine: "mps2-an386",
         cpu: "cortex-m4",
         rustflags: &[],
+        profile: "release",
         target_dir: "target",
         cpuid: 0x410f_c240,
     },
@@ -42,6 +45,7 @@ const VARIANTS: [Variant; 2] = [
         machine: "mps2-an500",
         cpu: "cortex-m7",
         rustflags: &["-C", "target-cpu=cortex-m7", "-C", "target-feature=+fp-armv8d16"],
+        profile: "m7",
         target_dir: "target/m7",
         cpuid: 0x410f_c270,
     },
@@ -63,12 +67,12 @@ fn have_target() -> bool {
         .unwrap_or(false)
 }
 
-/// Builds the release firmware of `v`; its ELF.
+/// Builds the firmware of `v` (its profile); its ELF.
 fn build(v: &Variant) -> PathBuf {
     let dir = embedded_dir();
     let mut cmd = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
     // From embedded/ so that its .cargo/config.toml (target, link script) applies.
-    cmd.current_dir(&dir).args(["build", "--release", "--target-dir", v.target_dir]);
+    cmd.current_dir(&dir).args(["build", "--profile", v.profile, "--target-dir", v.target_dir]);
     if !v.rustflags.is_empty() {
         let flags: Vec<String> = v.rustflags.iter().map(|f| format!("{f:?}")).collect();
         cmd.args(["--config", &format!("target.thumbv7em-none-eabihf.rustflags=[{}]", flags.join(","))]);
@@ -80,7 +84,7 @@ fn build(v: &Variant) -> PathBuf {
     }
     let status = cmd.status().expect("run cargo for the firmware");
     assert!(status.success(), "building the firmware for {} failed", v.name);
-    dir.join(v.target_dir).join("thumbv7em-none-eabihf/release/rotorbed-embedded")
+    dir.join(v.target_dir).join("thumbv7em-none-eabihf").join(v.profile).join("rotorbed-embedded")
 }
 
 fn run_qemu(v: &Variant, elf: &Path) -> String {

@@ -43,7 +43,9 @@ use cortex_m_rt::{entry, exception, ExceptionFrame};
 use cortex_m_semihosting::debug::{self, EXIT_FAILURE, EXIT_SUCCESS};
 use cortex_m_semihosting::hio;
 use rotorbed_core::params::RPM;
-use rotorbed_core::{Outputs, Parameters, Simulator, State};
+use rotorbed_core::simulator::BuildError;
+use rotorbed_core::stepper::NewmarkError;
+use rotorbed_core::{Outputs, Parameters, Simulator, State, StepError};
 
 /// Internal steps of each run.
 const STEPS: u32 = 200;
@@ -262,6 +264,34 @@ fn repaint() {
 
 // ---------------------------------------------------------------- main
 
+/// What failed, without formatting a float (which would link the float
+/// formatting code, 16 KB of flash, into a firmware that prints numbers as
+/// bits): the error's kind and the parameter or value it names, as bits.
+fn build_error(e: &BuildError) -> (&'static str, u64) {
+    match e {
+        BuildError::Parameter(p) => (p.name, p.value.to_bits()),
+        BuildError::NoEquilibrium(speed) => ("no static equilibrium at speed (bits)", speed.to_bits()),
+        BuildError::SingularMass => ("singular mass matrix", 0),
+    }
+}
+
+fn step_error(e: &StepError) -> (&'static str, u64) {
+    match e {
+        StepError::InvalidInterval(h) => ("invalid interval (bits)", h.to_bits()),
+        StepError::InvalidSpeed(w) => ("invalid speed (bits)", w.to_bits()),
+        StepError::IntervalTooLong(h) => ("interval too long (bits)", h.to_bits()),
+        StepError::Solver { time, cause } => (
+            match cause {
+                NewmarkError::SingularOperator => "singular step operator at time (bits)",
+                NewmarkError::NewtonDiverged => "Newton diverged at time (bits)",
+                NewmarkError::MultiplierDiverged => "multiplier diverged at time (bits)",
+                NewmarkError::NotFinite => "not finite at time (bits)",
+            },
+            time.to_bits(),
+        ),
+    }
+}
+
 fn params(run: &Run) -> Parameters {
     Parameters { initial_speed: run.initial_rpm * RPM, ..Parameters::default() }
 }
@@ -270,12 +300,13 @@ fn params(run: &Run) -> Parameters {
 /// the stack), at its start.
 fn build(sim: &mut Simulator, run: &Run) {
     if let Err(e) = sim.rebuild(params(run)) {
-        fail(format_args!("{} Simulator::rebuild: {}", run.name, e));
+        let (what, bits) = build_error(&e);
+        fail(format_args!("{} Simulator::rebuild: {what} {bits:#018x}", run.name));
     }
     if let Some(bytes) = run.start {
         match State::from_bytes(bytes) {
             Ok(state) => sim.set_state(state),
-            Err(e) => fail(format_args!("{} start state: {}", run.name, e)),
+            Err(e) => fail(format_args!("{} start state: {:?}", run.name, e)),
         }
     }
 }
@@ -290,7 +321,8 @@ fn hex_line(line: &mut Line, tag: &str, name: &str, bytes: &[u8]) {
 
 fn step(sim: &mut Simulator, run: &Run, k: u32, h: f64) {
     if let Err(e) = sim.step(h, run.speed(k)) {
-        fail(format_args!("{} step {}: {}", run.name, k, e));
+        let (what, bits) = step_error(&e);
+        fail(format_args!("{} step {}: {what} {bits:#018x}", run.name, k));
     }
 }
 
@@ -371,7 +403,10 @@ fn main() -> ! {
     let mut slot = None;
     let sim = match Simulator::new_in(&mut slot, params(&RUNS[0])) {
         Ok(sim) => sim,
-        Err(e) => fail(format_args!("Simulator::new_in: {e}")),
+        Err(e) => {
+            let (what, bits) = build_error(&e);
+            fail(format_args!("Simulator::new_in: {what} {bits:#018x}"))
+        }
     };
     for run in RUNS.iter() {
         let printed = printed_pass(sim, run, h, &mut line);

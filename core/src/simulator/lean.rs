@@ -106,7 +106,10 @@ impl<const H: usize> Operator<H> {
     };
 
     /// Makes this the operator of step length `h`, in place.
-    #[inline(never)] // rare (a new step length), and its temporaries stay out of the step's frame
+    // Rare (a new step length): cold, so compiled for size, and its
+    // temporaries stay out of the step's frame.
+    #[cold]
+    #[inline(never)]
     fn prepare(&mut self, model: &Model<H>, h: f64) -> Result<(), NewmarkError> {
         self.h = f64::NAN.to_bits();
         self.s = f64::NAN.to_bits();

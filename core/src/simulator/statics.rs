@@ -43,6 +43,7 @@ impl<const H: usize> Model<H> {
     /// Centres the casing once, on the healthy rotor's equilibrium (or where
     /// the parameters put it), adds the faults, and returns the rotor at
     /// rest in its static equilibrium at the initial speed.
+    #[cold] // once per build: compiled for size, kept out of callers' frames
     #[inline(never)]
     pub(super) fn place_at_rest<const N: usize>(&mut self) -> Result<State<N>, BuildError> {
         let params = self.params;
@@ -74,6 +75,7 @@ impl<const H: usize> Model<H> {
     /// constant `speed`, rotor angle 0 and `λ = 0` (the start of a run):
     /// `M_h z̈ = F − (C_h − iΩG_h) ż − K_h z` on the shaft, likewise on the
     /// pedestal.
+    #[cold]
     #[inline(never)]
     fn acceleration<const N: usize>(&self, k: &Kinematics<N>, speed: f64) -> Result<SVector<f64, N>, BuildError> {
         let (u, v) = (&k.displacement, &k.velocity);
@@ -111,6 +113,7 @@ impl<const H: usize> Model<H> {
 
     /// The residual `K u − W − P f(u, 0)` of the static equilibrium and the
     /// tangent `∂f/∂q` of the nonlinear load at `u`.
+    #[cold]
     #[inline(never)]
     fn static_residual(&self, u: &Position<H>, speed: f64) -> (Position<H>, NlMatrix) {
         let q = u.nonlinear();
@@ -134,6 +137,7 @@ impl<const H: usize> Model<H> {
     /// the bearing wall, so that `A` is positive definite however small `μ`
     /// gets) and `T' = T + k_s I`, Woodbury's identity gives
     /// `Δ = A⁻¹R + A⁻¹P (I − T' S_A)⁻¹ T' PᵀA⁻¹R`, `S_A = PᵀA⁻¹P`.
+    #[cold]
     #[inline(never)]
     fn static_newton_step(&self, r: &Position<H>, t: &NlMatrix, mu: f64) -> Option<Position<H>> {
         let ks = self.params.bearing.wall_stiffness;
@@ -202,6 +206,7 @@ impl<const H: usize> Model<H> {
     /// falls (the shaft floats freely until the film or the wall holds it,
     /// so `K_T` alone is singular at first). Converged when the forces
     /// balance to 1e-10 of the weight.
+    #[cold]
     #[inline(never)]
     fn static_equilibrium(&self, speed: f64, start: Position<H>) -> Option<Position<H>> {
         let mut u = start;
