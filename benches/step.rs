@@ -7,7 +7,9 @@
 //!   stays clear of the casing.
 //! * `step/3000rpm_rubbing`: constant speed with disc 2 on the (compliant)
 //!   casing all round.
-//! * `step/ramp`: the speed changes every step (a run-up at 8000 rpm).
+//! * `step/ramp`: the speed changes every step, up and down between 8000
+//!   and 8100 rpm at 1e-3 rad/s a step (a run-up's cost, kept in range
+//!   however many steps the benchmark takes).
 //! * `runup/readme`: the README's main job without the CSV: from rest to
 //!   10000 rpm in 10 s with both faults, outputs read at 3.2 kHz.
 //!
@@ -26,34 +28,44 @@ fn settled(rpm: f64, settle: f64) -> Simulator {
     sim
 }
 
-/// Benchmarks `next_speed` stepping from `start`, both ways.
-fn both(c: &mut Criterion, name: &str, start: &Simulator, mut next_speed: impl FnMut(f64) -> f64) {
+/// The speed of step `k` of a benchmark from `start`: constant, or (`ramp`)
+/// a triangle wave of 1e-3 rad/s a step between `start` and `start + 100 rpm`.
+fn speed_of(start: f64, ramp: bool, k: u64) -> f64 {
+    if !ramp {
+        return start;
+    }
+    let period = (2.0 * 100.0 * RPM / 1e-3) as u64;
+    let phase = k % period;
+    start + 1e-3 * phase.min(period - phase) as f64
+}
+
+/// Benchmarks stepping from `start` (a ramp or not), both ways.
+fn both(c: &mut Criterion, name: &str, start: &Simulator, ramp: bool) {
     let h = start.parameters().solver.time_step;
     let mut group = c.benchmark_group(format!("step/{name}"));
-    let mut sim = start.clone();
-    let mut speed = sim.state().speed;
+    let (mut sim, mut k) = (start.clone(), 0);
+    let w0 = sim.state().speed;
     group.bench_function("lean", |b| {
         b.iter(|| {
-            speed = next_speed(speed);
-            sim.step(black_box(h), speed).unwrap()
+            k += 1;
+            sim.step(black_box(h), speed_of(w0, ramp, k)).unwrap()
         })
     });
-    let mut sim = start.clone();
+    let (mut sim, mut k) = (start.clone(), 0);
     let mut reference = Reference::new(&sim);
-    let mut speed = sim.state().speed;
     group.bench_function("reference", |b| {
         b.iter(|| {
-            speed = next_speed(speed);
-            reference.step(&mut sim, black_box(h), speed).unwrap()
+            k += 1;
+            reference.step(&mut sim, black_box(h), speed_of(w0, ramp, k)).unwrap()
         })
     });
     group.finish();
 }
 
 fn bench_step(c: &mut Criterion) {
-    both(c, "8000rpm_steady", &settled(8000.0, 2.0), |w| w);
-    both(c, "3000rpm_rubbing", &settled(3000.0, 1.0), |w| w);
-    both(c, "ramp", &settled(8000.0, 0.2), |w| w + 1e-3);
+    both(c, "8000rpm_steady", &settled(8000.0, 2.0), false);
+    both(c, "3000rpm_rubbing", &settled(3000.0, 1.0), false);
+    both(c, "ramp", &settled(8000.0, 2.0), true);
 }
 
 /// The README's main job, core only: `rotorbed-runup` without its CSV.

@@ -15,19 +15,24 @@ use nalgebra::{SMatrix, SVector};
 pub struct Lu<const N: usize> {
     lu: SMatrix<f64, N, N>,
     pivot: [usize; N],
+    /// `1/U_kk`: one division a pivot, multiplications elsewhere.
+    inverse_pivot: [f64; N],
 }
 
 impl<const N: usize> Lu<N> {
     /// Factorises `a`; `None` when a pivot is zero or not finite.
     pub fn new(a: SMatrix<f64, N, N>) -> Option<Self> {
-        let mut lu = Self { lu: a, pivot: [0; N] };
+        let mut lu = Self { lu: a, pivot: [0; N], inverse_pivot: [0.0; N] };
         lu.factor().then_some(lu)
     }
 
     /// Storage to [`Lu::refactor`] in place (all zeros: not a factorisation
     /// to solve with).
-    pub const STORAGE: Self =
-        Self { lu: SMatrix::from_array_storage(nalgebra::ArrayStorage([[0.0; N]; N])), pivot: [0; N] };
+    pub const STORAGE: Self = Self {
+        lu: SMatrix::from_array_storage(nalgebra::ArrayStorage([[0.0; N]; N])),
+        pivot: [0; N],
+        inverse_pivot: [0.0; N],
+    };
 
     /// Factorises, in place, the matrix that `fill` writes over the present
     /// one; `false` (and `self` unusable) when a pivot is zero or not finite.
@@ -57,9 +62,10 @@ impl<const N: usize> Lu<N> {
                     col.swap(p, k);
                 }
             }
-            let d = a[k][k];
+            let r = 1.0 / a[k][k];
+            self.inverse_pivot[k] = r;
             for i in k + 1..N {
-                a[k][i] /= d;
+                a[k][i] *= r;
             }
             let l = a[k];
             for col in a[k + 1..].iter_mut() {
@@ -99,7 +105,7 @@ impl<const N: usize> Lu<N> {
         }
         // Backward (upper), column by column.
         for j in (0..N).rev() {
-            v[j] /= a[j][j];
+            v[j] *= self.inverse_pivot[j];
             let xj = v[j];
             for i in 0..j {
                 v[i] -= a[j][i] * xj;

@@ -227,20 +227,24 @@ impl<const N: usize, const H: usize> Engine<N, H> for Lean<H> {
             let at = |o: usize| c[0] * k.displacement[p + o] + c[1] * k.velocity[p + o] + c[2] * k.acceleration[p + o];
             C::new(at(0), at(1))
         };
-        let y: [C; H] = core::array::from_fn(|i| combine(i, [a1, a4, a5]));
-        let xm: [C; H] = core::array::from_fn(|i| combine(i, [a0, a2, a3]).add(y[i].scale(alpha)));
+        let (mut y, mut xm) = ([C::ZERO; H], [C::ZERO; H]);
+        for i in 0..H {
+            y[i] = combine(i, [a1, a4, a5]);
+            xm[i] = combine(i, [a0, a2, a3]).add(y[i].scale(alpha));
+        }
         let q = 2 * PEDESTAL_PAIR;
         let [ux, uy] = model.unbalance(angle, speed, accel);
         let vt = &op.pencil.vt;
-        let eigen: [C; H] = core::array::from_fn(|kk| {
+        let mut eigen = [C::ZERO; H];
+        for (kk, e) in eigen.iter_mut().enumerate() {
             let (mut em, mut ea) = (C::ZERO, C::ZERO);
             for j in 0..H {
                 em = em.add(xm[j].scale(op.vm[kk][j]));
                 ea = ea.add(y[j].scale(op.va[kk][j]));
             }
             let force = C::new(op.unbalance[kk] * ux, op.weight[kk] + op.unbalance[kk] * uy);
-            em.add(ea.mul(C::new(beta, -speed * op.pencil.lambda[kk]))).add(force)
-        });
+            *e = em.add(ea.mul(C::new(beta, -speed * op.pencil.lambda[kk]))).add(force);
+        }
         let mut linear = NlVector::zeros();
         for (kk, e) in eigen.iter().enumerate() {
             let eta = op.d[kk].mul(*e);
@@ -274,20 +278,20 @@ impl<const N: usize, const H: usize> Engine<N, H> for Lean<H> {
         let force = condensed.solve(&model.load, &mut positions, lambda, &mut stats, work)?;
 
         // 4. z = V D (β + V_Pᵀ F), the pedestal, then Newmark's update in place.
-        let eta: [C; H] = core::array::from_fn(|kk| {
+        let mut eta = [C::ZERO; H];
+        for (kk, e) in eta.iter_mut().enumerate() {
             let mut g = eigen[kk];
             for a in 0..NL_PAIRS {
                 g = g.add(C::new(force[2 * a], force[2 * a + 1]).scale(vt[kk][a]));
             }
-            op.d[kk].mul(g)
-        });
-        let shaft: [C; H] = core::array::from_fn(|i| {
-            let mut z = C::ZERO;
+            *e = op.d[kk].mul(g);
+        }
+        let mut shaft = [C::ZERO; H];
+        for (i, z) in shaft.iter_mut().enumerate() {
             for (e, v) in eta.iter().zip(vt) {
-                z = z.add(e.scale(v[i]));
+                *z = z.add(e.scale(v[i]));
             }
-            z
-        });
+        }
         let update = |k: &mut Kinematics<N>, i: usize, u: f64| {
             let du = u - k.displacement[i];
             let (v, a) = (k.velocity[i], k.acceleration[i]);
