@@ -12,11 +12,15 @@
 //!   however many steps the benchmark takes).
 //! * `runup/readme`: the README's main job without the CSV: from rest to
 //!   10000 rpm in 10 s with both faults, outputs read at 3.2 kHz.
+//! * `model/{reduced,full}`: 100 internal steps at 3000 rpm with both
+//!   faults, the core's reduced model against the full-order one (100 shaft
+//!   DOF), both with the simulator's own step.
 //!
 //! Each `step/…` iteration is one internal step (`solver.time_step`), so
 //! real time is `time_step / time`.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use rotorbed::full::{self, FullSimulator};
 use rotorbed_core::params::RPM;
 use rotorbed_core::{Parameters, Reference, Simulator};
 
@@ -97,5 +101,17 @@ fn bench_run_up(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_step, bench_run_up);
+fn bench_models(c: &mut Criterion) {
+    let mut p = Parameters::default();
+    p.initial_speed = 3000.0 * RPM;
+    let h = p.solver.time_step;
+    let mut group = c.benchmark_group("model");
+    let mut reduced = Simulator::new(p).expect("default parameters build");
+    group.bench_function("reduced", |b| b.iter(|| reduced.step(black_box(100.0 * h), 3000.0 * RPM).unwrap()));
+    let mut full = Box::new(FullSimulator::with_model(p, full::rotor_model()).expect("full model builds"));
+    group.bench_function("full", |b| b.iter(|| full.step(black_box(100.0 * h), 3000.0 * RPM).unwrap()));
+    group.finish();
+}
+
+criterion_group!(benches, bench_step, bench_run_up, bench_models);
 criterion_main!(benches);

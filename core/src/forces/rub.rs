@@ -74,7 +74,7 @@ impl Rub {
     /// The normal state with the disc centre at `position` (m) from the
     /// casing centre and multiplier `lambda` (N).
     pub fn contact(&self, position: [f64; 2], lambda: f64) -> Contact {
-        let r = libm::hypot(position[0], position[1]);
+        let r = length(position);
         let penetration = r - self.clearance;
         let normal = if r > 0.0 { [position[0] / r, position[1] / r] } else { [1.0, 0.0] };
         let normal_force = libm::fmax(0.0, self.stiffness * penetration + lambda);
@@ -85,9 +85,12 @@ impl Rub {
     /// tangents.
     pub fn force_only(&self, position: [f64; 2], velocity: [f64; 2], speed: f64, lambda: f64) -> [f64; 2] {
         let normal_force = self.contact(position, lambda).normal_force;
+        if normal_force <= 0.0 {
+            return [0.0; 2];
+        }
         match self.frame(position, velocity, speed) {
-            Some(frame) if normal_force > 0.0 => [-normal_force * frame.d[0], -normal_force * frame.d[1]],
-            _ => [0.0; 2],
+            Some(frame) => [-normal_force * frame.d[0], -normal_force * frame.d[1]],
+            None => [0.0; 2],
         }
     }
 
@@ -97,9 +100,10 @@ impl Rub {
     pub fn force(&self, position: [f64; 2], velocity: [f64; 2], speed: f64, lambda: f64) -> RubForce {
         let contact = self.contact(position, lambda);
         let normal_force = contact.normal_force;
-        let frame = match self.frame(position, velocity, speed) {
-            Some(frame) if normal_force > 0.0 => frame,
-            _ => return RubForce { tangent: ForceTangent::ZERO, contact },
+        // (Clear of the casing, the frame is not needed.)
+        let frame = match (normal_force > 0.0).then(|| self.frame(position, velocity, speed)).flatten() {
+            Some(frame) => frame,
+            None => return RubForce { tangent: ForceTangent::ZERO, contact },
         };
         let Frame { r, n, t, s, ds, d: dir } = frame;
         let fric = self.friction;
@@ -140,6 +144,13 @@ struct Frame {
     d: [f64; 2],
 }
 
+/// `|p|`, m. The plain root of the sum of squares: disc positions are far
+/// from the range where `hypot`'s guard against overflow would matter, and
+/// it costs a fraction of `hypot`.
+fn length(p: [f64; 2]) -> f64 {
+    libm::sqrt(p[0] * p[0] + p[1] * p[1])
+}
+
 fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
     a[0] * b[0] + a[1] * b[1]
 }
@@ -150,7 +161,7 @@ fn apply(m: &Mobility, v: [f64; 2]) -> [f64; 2] {
 
 impl Rub {
     fn frame(&self, position: [f64; 2], velocity: [f64; 2], speed: f64) -> Option<Frame> {
-        let r = libm::hypot(position[0], position[1]);
+        let r = length(position);
         if r.is_nan() || r <= 0.0 {
             return None;
         }
