@@ -152,10 +152,11 @@ impl Parameters {
     };
 }
 
-/// Default internal step h, s: 1/16 000 s, the longest step that keeps the
-/// accuracy contract (step halving changes ½X, 1X and 2X by < 0.5 % at every
-/// validation speed; the study is in docs/performance.md), and a whole
-/// number of steps in the 3.2 kHz output interval of a run-up.
+/// Default internal step h, s: 1/16 000 s, five steps to the 3.2 kHz output
+/// interval of a run-up, and the longest such step that keeps the accuracy
+/// contract (step halving changes ½X, 1X and 2X by < 0.5 % at every
+/// validation speed; 78.1 µs misses it; the study is in
+/// docs/performance.md).
 pub const DEFAULT_TIME_STEP: f64 = 6.25e-5;
 
 /// A parameter value that makes the model meaningless.

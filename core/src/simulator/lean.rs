@@ -157,17 +157,20 @@ impl<const H: usize> Operator<H> {
         }
         let mut compliance = NlMatrix::zeros();
         for a in 0..NL_PAIRS {
-            for b in 0..NL_PAIRS {
+            for b in a..NL_PAIRS {
                 let mut sab = C::ZERO;
                 for (v, d) in vt.iter().zip(&self.d) {
                     sab = sab.add(d.scale(v[a] * v[b]));
                 }
-                // Complex compliance as a real 2 × 2 block.
-                let (i, j) = (2 * a, 2 * b);
-                compliance[(i, j)] = sab.re;
-                compliance[(i, j + 1)] = -sab.im;
-                compliance[(i + 1, j)] = sab.im;
-                compliance[(i + 1, j + 1)] = sab.re;
+                // Complex compliance as a real 2 × 2 block; J⁻¹ = V D Vᵀ is
+                // (complex) symmetric, so block (b, a) is block (a, b).
+                for (p, q) in [(a, b), (b, a)] {
+                    let (i, j) = (2 * p, 2 * q);
+                    compliance[(i, j)] = sab.re;
+                    compliance[(i, j + 1)] = -sab.im;
+                    compliance[(i + 1, j)] = sab.im;
+                    compliance[(i + 1, j + 1)] = sab.re;
+                }
             }
         }
         let q = 2 * PEDESTAL_PAIR;
