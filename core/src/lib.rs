@@ -21,9 +21,13 @@
 //! * [`elements`]: the Timoshenko [`elements::ShaftElement`].
 //! * [`assembly`]: scatters element matrices into any global matrix.
 //! * [`forces`]: oil film, looseness, rub, unbalance, gravity.
-//! * [`stepper`]: the generic Newmark-β / Newton-Raphson integrator.
+//! * [`stepper`]: the generic Newmark-β / Newton-Raphson integrator (the
+//!   reference step) and the simplified Newton of the condensed problem.
+//! * [`linalg`]: LU, Cholesky, the symmetric pencil that inverts the step
+//!   operator at every speed.
 //! * [`reduced`]: the committed Craig-Bampton reduction of the full model.
-//! * [`params`], [`simulator`], [`state`]: the public API.
+//! * [`params`], [`simulator`], [`state`]: the public API; the
+//!   simulator's own step is in `simulator::lean` (docs/performance.md).
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 

@@ -1,15 +1,15 @@
 //! The simulator a user drives: parameters in, `step(interval, speed)`,
 //! named outputs out, the whole state as a plain value.
 //!
-//! * [`model`]: the linear rotor model and what the parameters fix;
-//! * [`pairs`]: the shaft's coordinates as complex pairs;
-//! * [`lean`]: the simulator's own step;
-//! * [`laws`]: the force laws of the parameters;
-//! * [`load`]: the nonlinear load and the coordinates it acts on;
-//! * [`statics`]: the static equilibrium a run starts from;
-//! * [`contact`]: the impact law of the rigid casing;
-//! * [`outputs`]: the named outputs;
-//! * [`reference`]: the reference implementation of a step;
+//! * `model`: the linear rotor model and what the parameters fix;
+//! * `pairs`: the shaft's coordinates as complex pairs;
+//! * `lean`: the simulator's own step;
+//! * `laws`: the force laws of the parameters;
+//! * `load`: the nonlinear load and the coordinates it acts on;
+//! * `statics`: the static equilibrium a run starts from;
+//! * `contact`: the impact law of the rigid casing;
+//! * `outputs`: the named outputs;
+//! * `reference`: the reference implementation of a step;
 //! * here: the simulator and the stepping loop shared by every algorithm.
 
 use core::f64::consts::TAU;

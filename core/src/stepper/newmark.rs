@@ -5,7 +5,11 @@
 //! ```
 //!
 //! where the nonlinear forces `f_nl` act on only `NL` of the `N` coordinates
-//! (by convention the first `NL`: `P = [I; 0]`).
+//! (by convention the first `NL`: `P = [I; 0]`), for any dense linear
+//! model. It is the reference step ([`crate::simulator::Reference`]); the
+//! simulator's own step solves the same equations on the isotropic shaft's
+//! complex coordinates (docs/performance.md) with the Newton iteration of
+//! [`super::Condensed`].
 //!
 //! ## Why the step is cheap
 //! With Newmark's relations, `ü_{n+1} = a₀(u − u_n) − a₂ u̇_n − a₃ ü_n` and
