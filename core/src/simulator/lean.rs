@@ -106,7 +106,7 @@ impl<const H: usize> Operator<H> {
     };
 
     /// Makes this the operator of step length `h`, in place.
-    // Rare (a new step length): cold, so compiled for size, and its
+    // Rare (a new step length): cold, and out of line so that its
     // temporaries stay out of the step's frame.
     #[cold]
     #[inline(never)]
@@ -200,7 +200,7 @@ impl<const H: usize> Lean<H> {
     }
 }
 
-/// The first `NL` entries of a model-layout vector.
+/// The nonlinear coordinates' entries of a model-layout vector.
 fn nonlinear<const N: usize>(v: &SVector<f64, N>) -> NlVector {
     v.fixed_rows::<N_NONLINEAR>(0).into_owned()
 }
@@ -248,6 +248,8 @@ impl<const N: usize, const H: usize> Engine<N, H> for Lean<H> {
             let force = C::new(op.unbalance[kk] * ux, op.weight[kk] + op.unbalance[kk] * uy);
             *e = em.add(ea.mul(C::new(beta, -speed * op.pencil.lambda[kk]))).add(force);
         }
+        // 2. The linear positions of the nonlinear coordinates: q₀ = V_P D e
+        //    on the shaft, the pedestal's own.
         let mut linear = NlVector::zeros();
         for (kk, e) in eigen.iter().enumerate() {
             let eta = op.d[kk].mul(*e);
@@ -280,7 +282,7 @@ impl<const N: usize, const H: usize> Engine<N, H> for Lean<H> {
         let mut stats = StepStats { steps: 1, ..StepStats::default() };
         let force = condensed.solve(&model.load, &mut positions, lambda, &mut stats, work)?;
 
-        // 4. z = V D (β + V_Pᵀ F), the pedestal, then Newmark's update in place.
+        // 4. z = V D (e + V_Pᵀ F), the pedestal, then Newmark's update in place.
         let mut eta = [C::ZERO; H];
         for (kk, e) in eta.iter_mut().enumerate() {
             let mut g = eigen[kk];

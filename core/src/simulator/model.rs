@@ -180,7 +180,7 @@ pub(crate) struct Model<const H: usize> {
 impl<const H: usize> Model<H> {
     /// The model of the healthy rotor (oil films, no rub, the pedestal on
     /// its foundation) with `params` (validated) and the shaft `rotor`.
-    #[cold] // once per build: compiled for size, kept out of callers' frames
+    #[cold] // once per build; out of line, its temporaries out of callers' frames
     #[inline(never)]
     pub(super) fn healthy(params: Parameters, rotor: &'static RotorModel<H>) -> Result<Self, BuildError> {
         let [w1, w2] = rotor.rayleigh_omega;

@@ -43,7 +43,7 @@ impl<const H: usize> Model<H> {
     /// Centres the casing once, on the healthy rotor's equilibrium (or where
     /// the parameters put it), adds the faults, and returns the rotor at
     /// rest in its static equilibrium at the initial speed.
-    #[cold] // once per build: compiled for size, kept out of callers' frames
+    #[cold] // once per build; out of line, its temporaries out of callers' frames
     #[inline(never)]
     pub(super) fn place_at_rest<const N: usize>(&mut self) -> Result<State<N>, BuildError> {
         let params = self.params;

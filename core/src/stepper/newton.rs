@@ -10,8 +10,8 @@
 //! under the linear forces alone. The Jacobian `I − S T`,
 //! `T = ∂f/∂q + a₁ ∂f/∂w`, is formed and factorised once, at the predictor,
 //! and reused while the iteration contracts fast (the chord method: its
-//! rate is the change of `T` over the iteration, a few parts in 10⁵ for a
-//! step's smooth motion). Where a step shrinks the residual less than
+//! rate is the change of `T` over the iteration, small for a step's smooth
+//! motion). Where a step shrinks the residual less than
 //! tenfold (a kink of a contact law crossed) the Jacobian is refreshed where
 //! the iteration has got to; where the residual grows, a full Newton step
 //! from the last point with the backtracking line search on `|g|` that
@@ -231,5 +231,82 @@ impl<const NL: usize> Condensed<'_, NL> {
             self.linearise_at(load, lambda, at, work)?;
         }
         Err(NewmarkError::NewtonDiverged)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::stepper::NonlinearForce;
+
+    /// `f = −k q³ − c w` on one coordinate, or (kinked) `−k₁q` below `q = a`
+    /// and `−k₁a − k₂(q − a)` above: a smooth and a piecewise-linear law.
+    struct Spring {
+        kinked: bool,
+    }
+
+    impl NonlinearLoad<1> for Spring {
+        fn evaluate(&self, q: &SVector<f64, 1>, w: &SVector<f64, 1>, _: f64, _: f64) -> NonlinearForce<1> {
+            let (q, w) = (q[0], w[0]);
+            let (f, k) = if self.kinked {
+                let (k1, k2, a) = (1e6, 1e9, 1e-5);
+                if q < a {
+                    (-k1 * q, -k1)
+                } else {
+                    (-k1 * a - k2 * (q - a), -k2)
+                }
+            } else {
+                (-1e12 * q * q * q, -3e12 * q * q)
+            };
+            let c = 20.0;
+            NonlinearForce {
+                force: SVector::from([f - c * w]),
+                d_position: SMatrix::from([[k]]),
+                d_velocity: SMatrix::from([[-c]]),
+            }
+        }
+    }
+
+    /// The root of `g(q) = q − q₀ − s f(q, w(q))` by bisection.
+    fn bisect(p: &Condensed<1>, load: &Spring) -> f64 {
+        let g = |q: f64| {
+            let q = SVector::from([q]);
+            (q - p.linear - p.compliance * load.force(&q, &p.velocity_of(&q), 0.0, 0.0))[0]
+        };
+        let (mut lo, mut hi) = (-1e-3, 1e-3);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if (g(mid) > 0.0) == (g(hi) > 0.0) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    }
+
+    /// From a far predictor, across the kink of the piecewise-linear law
+    /// (chord steps, a refreshed Jacobian, the line search) and on the smooth
+    /// one, the iteration ends at the root bisection finds (to 1 pm), and its
+    /// force is the law's there.
+    #[test]
+    fn converges_to_the_root_of_smooth_and_kinked_laws() {
+        let s = SMatrix::from([[2e-8]]);
+        for (kinked, q0, start) in [(false, 4e-4, 0.0), (true, 5e-4, 0.0), (true, 5e-4, 3e-4), (true, -2e-4, 1e-4)] {
+            let load = Spring { kinked };
+            let (linear, start_q, velocity) = (SVector::from([q0]), SVector::from([0.0]), SVector::from([0.0]));
+            let p = Condensed { compliance: &s, linear: &linear, start: &start_q, velocity: &velocity, a1: 3.2e4, speed: 0.0 };
+            let mut q = SVector::from([start]);
+            let (mut lambda, mut stats, mut work) = (0.0, StepStats::default(), NewtonWork::NEW);
+            let f = p.solve(&load, &mut q, &mut lambda, &mut stats, &mut work).unwrap();
+            let root = bisect(&p, &load);
+            assert!((q[0] - root).abs() < 1e-12, "kinked {kinked}: {} vs {root}", q[0]);
+            // The force to the position's tolerance times the law's stiffness.
+            let r = SVector::from([root]);
+            let mut t = SMatrix::zeros();
+            let exact = load.step_tangent(&r, &p.velocity_of(&r), 0.0, 0.0, p.a1, &mut t)[0];
+            assert!((f[0] - exact).abs() < 1e-12 * t[(0, 0)].abs(), "force {} vs {exact}", f[0]);
+            assert!(stats.newton_iterations < 20);
+        }
     }
 }
