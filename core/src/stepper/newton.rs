@@ -295,7 +295,14 @@ mod tests {
         for (kinked, q0, start) in [(false, 4e-4, 0.0), (true, 5e-4, 0.0), (true, 5e-4, 3e-4), (true, -2e-4, 1e-4)] {
             let load = Spring { kinked };
             let (linear, start_q, velocity) = (SVector::from([q0]), SVector::from([0.0]), SVector::from([0.0]));
-            let p = Condensed { compliance: &s, linear: &linear, start: &start_q, velocity: &velocity, a1: 3.2e4, speed: 0.0 };
+            let p = Condensed {
+                compliance: &s,
+                linear: &linear,
+                start: &start_q,
+                velocity: &velocity,
+                a1: 3.2e4,
+                speed: 0.0,
+            };
             let mut q = SVector::from([start]);
             let (mut lambda, mut stats, mut work) = (0.0, StepStats::default(), NewtonWork::NEW);
             let f = p.solve(&load, &mut q, &mut lambda, &mut stats, &mut work).unwrap();
