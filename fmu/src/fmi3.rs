@@ -336,11 +336,11 @@ pub unsafe fn fmi3GetBinary<M: Model>(
     nValueReferences: usize,
     _valueSizes: *mut usize,
     _values: *mut fmi3Binary,
-    _nValues: usize,
+    nValues: usize,
 ) -> fmi3Status {
     unsafe {
         run::<M>(c, &allowed::fmi3GetBinary, |_| {
-            ffi::no_variables(array("valueReferences", valueReferences, nValueReferences)?)
+            ffi::no_variables(scalars(valueReferences, nValueReferences, nValues)?)
         })
     }
 }
@@ -351,11 +351,11 @@ pub unsafe fn fmi3SetBinary<M: Model>(
     nValueReferences: usize,
     _valueSizes: *const usize,
     _values: *const fmi3Binary,
-    _nValues: usize,
+    nValues: usize,
 ) -> fmi3Status {
     unsafe {
         run::<M>(c, &allowed::fmi3SetBinary, |_| {
-            ffi::no_variables(array("valueReferences", valueReferences, nValueReferences)?)
+            ffi::no_variables(scalars(valueReferences, nValueReferences, nValues)?)
         })
     }
 }

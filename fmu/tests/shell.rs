@@ -573,6 +573,14 @@ fn fmi3_steps_report_the_last_successful_time_and_check_value_counts() {
         // nValues ≠ nValueReferences, NULL outputs of fmi3DoStep: errors, then reset.
         assert_eq!(f3::fmi3GetFloat64::<M>(c, [0, 3].as_ptr(), 2, x.as_mut_ptr(), 1), 3);
         f3::fmi3Reset::<M>(c);
+        // Binary, of which the model has no variables: nValues is checked too
+        // (none for no value reference).
+        let (mut sizes, mut bins) = ([0usize; 2], [ptr::null::<u8>(); 2]);
+        assert_eq!(f3::fmi3GetBinary::<M>(c, ptr::null(), 0, sizes.as_mut_ptr(), bins.as_mut_ptr(), 0), 0);
+        assert_eq!(f3::fmi3GetBinary::<M>(c, ptr::null(), 0, sizes.as_mut_ptr(), bins.as_mut_ptr(), 2), 3);
+        f3::fmi3Reset::<M>(c);
+        assert_eq!(f3::fmi3SetBinary::<M>(c, ptr::null(), 0, sizes.as_ptr(), bins.as_ptr(), 1), 3);
+        f3::fmi3Reset::<M>(c);
         assert_eq!(f3::fmi3EnterInitializationMode::<M>(c, false, 0.0, 0.0, false, 0.0), 0);
         f3::fmi3ExitInitializationMode::<M>(c);
         assert_eq!(f3::fmi3DoStep::<M>(c, 0.0, 0.5, false, ptr::null_mut(), &mut t, &mut r, &mut last), 3);
