@@ -181,10 +181,14 @@ pub unsafe fn fmi2SetupExperiment<M: Model>(
     _toleranceDefined: fmi2Boolean,
     _tolerance: fmi2Real,
     startTime: fmi2Real,
-    _stopTimeDefined: fmi2Boolean,
-    _stopTime: fmi2Real,
+    stopTimeDefined: fmi2Boolean,
+    stopTime: fmi2Real,
 ) -> fmi2Status {
-    unsafe { run::<M>(c, &allowed::fmi2SetupExperiment, |i| i.set_start_time(startTime)) }
+    unsafe {
+        run::<M>(c, &allowed::fmi2SetupExperiment, |i| {
+            i.set_experiment(startTime, (stopTimeDefined != 0).then_some(stopTime))
+        })
+    }
 }
 
 pub unsafe fn fmi2EnterInitializationMode<M: Model>(c: fmi2Component) -> fmi2Status {

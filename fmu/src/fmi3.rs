@@ -242,12 +242,12 @@ pub unsafe fn fmi3EnterInitializationMode<M: Model>(
     _toleranceDefined: fmi3Boolean,
     _tolerance: fmi3Float64,
     startTime: fmi3Float64,
-    _stopTimeDefined: fmi3Boolean,
-    _stopTime: fmi3Float64,
+    stopTimeDefined: fmi3Boolean,
+    stopTime: fmi3Float64,
 ) -> fmi3Status {
     unsafe {
         run::<M>(c, &allowed::fmi3EnterInitializationMode, |i| {
-            i.set_start_time(startTime)?;
+            i.set_experiment(startTime, stopTimeDefined.then_some(stopTime))?;
             i.enter_initialization_mode()
         })
     }

@@ -154,6 +154,10 @@ pub struct Instance<M: Model> {
     values: Values<M>,
     /// Built from the present parameters (`None`: not yet, or they changed).
     model: Option<M>,
+    /// The stop time of the experiment, s, if the master defined one: no
+    /// step may go past it. A setting of the experiment, not of the FMU
+    /// state: restoring a state keeps it; reset clears it.
+    stop_time: Option<f64>,
 }
 
 /// The variable of value reference `vr`.
@@ -179,6 +183,7 @@ impl<M: Model> Instance<M> {
             mode: Mode::Instantiated,
             values: Values::start(),
             model: None,
+            stop_time: None,
         }
     }
 
@@ -229,14 +234,20 @@ impl<M: Model> Instance<M> {
         Ok(Status::Ok)
     }
 
-    /// Sets the start time (FMI 2.0 `fmi2SetupExperiment`, FMI 3.0
-    /// `fmi3EnterInitializationMode`).
-    pub fn set_start_time(&mut self, start: f64) -> Res {
+    /// Sets the start time and the stop time, if defined (FMI 2.0
+    /// `fmi2SetupExperiment`, FMI 3.0 `fmi3EnterInitializationMode`): "if
+    /// the environment tries to compute past stopTime the FMU has to return
+    /// Error" (both standards), so [`Self::do_step`] refuses a step past it.
+    pub fn set_experiment(&mut self, start: f64, stop: Option<f64>) -> Res {
         if !start.is_finite() {
             return Err(format!("start time {start} s is not finite"));
         }
+        if let Some(stop) = stop.filter(|s| s.is_nan() || *s < start) {
+            return Err(format!("stop time {stop} s is not at or after the start time {start} s"));
+        }
         self.values.start_time = start;
         self.values.time = start;
+        self.stop_time = stop;
         Ok(Status::Ok)
     }
 
@@ -274,6 +285,7 @@ impl<M: Model> Instance<M> {
     pub fn reset(&mut self) -> Res {
         self.values = Values::start();
         self.model = None;
+        self.stop_time = None;
         self.mode = Mode::Instantiated;
         Ok(Status::Ok)
     }
@@ -412,6 +424,10 @@ impl<M: Model> Instance<M> {
         }
         if !(now + h).is_finite() {
             return Err(format!("a step of {h} s from {now} s ends beyond the largest time"));
+        }
+        // Past the stop time by more than the tolerance of a communication point.
+        if let Some(stop) = self.stop_time.filter(|&s| now + h - s > 1e-9 * s.abs().max(1.0) + 1e-6 * h) {
+            return Err(format!("a step of {h} s from {now} s goes past the stop time {stop} s"));
         }
         let (inputs, rates) = (self.values.inputs, self.values.rates);
         match self.model()?.step(h, &inputs, &rates) {

@@ -611,3 +611,62 @@ fn fmi3_steps_report_the_last_successful_time_and_check_value_counts() {
         assert!(c.is_null());
     }
 }
+
+#[test]
+fn no_step_goes_past_a_defined_stop_time() {
+    // FMI 2.0: fmi2SetupExperiment(stopTimeDefined, stopTime).
+    let mut f = Fmu::new(true);
+    unsafe {
+        assert_eq!(f2::fmi2SetupExperiment::<M>(f.c, 0, 0.0, 1.0, 1, 0.5), ERROR);
+        assert!(f.errors().iter().any(|e| e.contains("fmi2SetupExperiment") && e.contains("stop time 0.5 s")));
+        assert_eq!(f2::fmi2Reset::<M>(f.c), OK);
+        assert_eq!(f2::fmi2SetupExperiment::<M>(f.c, 0, 0.0, 0.0, 1, f64::NAN), ERROR);
+        assert_eq!(f2::fmi2Reset::<M>(f.c), OK);
+        assert_eq!(f2::fmi2SetupExperiment::<M>(f.c, 0, 0.0, 0.0, 1, 0.3), OK);
+        assert_eq!(f2::fmi2EnterInitializationMode::<M>(f.c), OK);
+        assert_eq!(f2::fmi2ExitInitializationMode::<M>(f.c), OK);
+    }
+    // Three steps of 0.1 s end at the stop time (to rounding); one more goes past it.
+    for _ in 0..3 {
+        assert_eq!(f.step(0.1), OK);
+    }
+    assert_eq!(f.step(1e-3), ERROR);
+    assert!(f.errors().last().unwrap().contains("goes past the stop time 0.3 s"));
+    // Reset forgets the stop time.
+    unsafe {
+        assert_eq!(f2::fmi2Reset::<M>(f.c), OK);
+        assert_eq!(f2::fmi2SetupExperiment::<M>(f.c, 0, 0.0, 0.0, 0, 0.0), OK);
+        f2::fmi2EnterInitializationMode::<M>(f.c);
+        f2::fmi2ExitInitializationMode::<M>(f.c);
+    }
+    f.t = 0.0;
+    assert_eq!(f.step(1.0), OK);
+
+    // FMI 3.0: fmi3EnterInitializationMode(…, stopTimeDefined, stopTime).
+    let token = std::ffi::CString::new(f3::token::<M>()).unwrap();
+    unsafe {
+        let c = f3::fmi3InstantiateCoSimulation::<M>(
+            c"i".as_ptr(),
+            token.as_ptr(),
+            ptr::null(),
+            false,
+            false,
+            false,
+            false,
+            ptr::null(),
+            0,
+            ptr::null_mut(),
+            None,
+            None,
+        );
+        assert_eq!(f3::fmi3EnterInitializationMode::<M>(c, false, 0.0, 2.0, true, 1.0), 3);
+        f3::fmi3Reset::<M>(c);
+        assert_eq!(f3::fmi3EnterInitializationMode::<M>(c, false, 0.0, 2.0, true, 2.5), 0);
+        assert_eq!(f3::fmi3ExitInitializationMode::<M>(c), 0);
+        let (mut e, mut t, mut r, mut last) = (true, true, true, 0.0);
+        assert_eq!(f3::fmi3DoStep::<M>(c, 2.0, 0.5, false, &mut e, &mut t, &mut r, &mut last), 0);
+        assert_eq!(last, 2.5);
+        assert_eq!(f3::fmi3DoStep::<M>(c, 2.5, 0.5, false, &mut e, &mut t, &mut r, &mut last), 3);
+        f3::fmi3FreeInstance::<M>(c);
+    }
+}
