@@ -2,7 +2,10 @@
 //! subcommand each. Exit code 0 when the run found nothing, 1 when it found
 //! a panic, a NaN, a broken check or a crash, 3 on a hang (the watchdog).
 
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
+use rotorbed_fuzz::fmi::{self, Fmi};
+use rotorbed_fuzz::{fmi2, fmi3};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -16,6 +19,95 @@ struct Cli {
 fn seed_or_clock(seed: Option<u64>) -> u64 {
     seed.unwrap_or_else(|| {
         std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(1, |d| d.as_nanos() as u64)
+    })
+}
+
+/// The arguments of an FMI call-sequence run (defaults: the libraries and
+/// model descriptions `cargo xtask fmu` and the repository have).
+#[derive(Args)]
+struct FmiRun {
+    /// Number of sequences.
+    #[arg(long, default_value_t = 100_000)]
+    sequences: u64,
+    /// Seed (default: from the clock).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// The FMU's shared library [default: target/fmu/link/linux64/rotorbed.so for FMI 2.0,
+    /// target/fmu/link/x86_64-linux/rotorbed.so for FMI 3.0].
+    #[arg(long)]
+    library: Option<PathBuf>,
+    /// Its model description [default: modelDescription/modelDescription.xml,
+    /// modelDescription/fmi3/modelDescription.xml].
+    #[arg(long)]
+    model_description: Option<PathBuf>,
+    /// The other FMI version's library, whose serialized FMU states are
+    /// deserialized too (the two FMUs share one format); its model
+    /// description is the other default or --other-model-description.
+    #[arg(long)]
+    other_library: Option<PathBuf>,
+    /// The other library's model description.
+    #[arg(long)]
+    other_model_description: Option<PathBuf>,
+    /// Replay the `seed case` lines of this file instead (with the same
+    /// --other-library as the run they came from, the same sequences).
+    #[arg(long)]
+    replay: Option<PathBuf>,
+    /// Fail on logging findings and leniency too (not only on crashes,
+    /// hangs, panics, illegal statuses, NaN outputs, wrong out-arguments and
+    /// state-bytes findings).
+    #[arg(long)]
+    strict: bool,
+    /// Print each sequence's calls and statuses to stderr.
+    #[arg(long)]
+    trace: bool,
+}
+
+const FMI2: (&str, &str) = ("target/fmu/link/linux64/rotorbed.so", "modelDescription/modelDescription.xml");
+const FMI3: (&str, &str) = ("target/fmu/link/x86_64-linux/rotorbed.so", "modelDescription/fmi3/modelDescription.xml");
+
+/// A library and its model description: given, or the version's defaults.
+fn paths(library: &Option<PathBuf>, md: &Option<PathBuf>, default: (&str, &str)) -> (PathBuf, PathBuf) {
+    (library.clone().unwrap_or(default.0.into()), md.clone().unwrap_or(default.1.into()))
+}
+
+/// Loads the FMU of version `V` (and the other version `W`'s states for
+/// the pool when asked for), runs or replays, prints the report; whether it
+/// is clean (a run that cannot start is not).
+fn fmi_run<V: Fmi, W: Fmi>(args: &FmiRun, defaults: ((&str, &str), (&str, &str))) -> bool {
+    let name = if V::VERSION == 2 { "fmi2" } else { "fmi3" };
+    let run = || -> Result<bool, String> {
+        let (lib, md) = paths(&args.library, &args.model_description, defaults.0);
+        let mut fmu = V::load(&lib, &md)?;
+        println!(
+            "{name}: {} of the functions the fuzzer calls exported by {}",
+            fmu.common().exported.len(),
+            lib.display()
+        );
+        let mut pool = fmi::harvest(&fmu)?;
+        if let Some(other) = &args.other_library {
+            let (olib, omd) = paths(&Some(other.clone()), &args.other_model_description, defaults.1);
+            pool.extend(fmi::harvest(&W::load(&olib, &omd)?)?);
+        }
+        println!("{name}: a pool of {} serialized states (of this library and of the other version's)", pool.len());
+        fmu.common_mut().pool = pool;
+        let report = match &args.replay {
+            Some(path) => {
+                println!("{name} --replay {}", path.display());
+                let text = std::fs::read_to_string(path).map_err(|e| format!("reading {}: {e}", path.display()))?;
+                fmi::replay(&fmu, &text, args.trace)
+            }
+            None => {
+                let seed = seed_or_clock(args.seed);
+                println!("{name} --seed {seed} --sequences {}", args.sequences);
+                fmi::run(&fmu, seed, args.sequences, args.trace)
+            }
+        };
+        report.print();
+        Ok(report.clean(args.strict))
+    };
+    run().unwrap_or_else(|e| {
+        eprintln!("rotorbed-fuzz {name}: {e}");
+        false
     })
 }
 
@@ -52,27 +144,9 @@ enum Run {
         tolerance: f64,
     },
     /// Random FMI 2.0 call sequences against the FMU's shared library, or a replay of regression cases.
-    Fmi2 {
-        /// Number of sequences.
-        #[arg(long, default_value_t = 100_000)]
-        sequences: u64,
-        /// Seed (default: from the clock).
-        #[arg(long)]
-        seed: Option<u64>,
-        /// The FMU's shared library (`cargo xtask fmu` builds it).
-        #[arg(long, default_value = "target/fmu/link/linux64/rotorbed.so")]
-        library: std::path::PathBuf,
-        /// Its model description.
-        #[arg(long, default_value = "modelDescription/modelDescription.xml")]
-        model_description: std::path::PathBuf,
-        /// Replay the `seed case` lines of this file instead.
-        #[arg(long)]
-        replay: Option<std::path::PathBuf>,
-        /// Fail on logging findings and leniency too (not only on crashes,
-        /// hangs, panics, illegal statuses and NaN outputs).
-        #[arg(long)]
-        strict: bool,
-    },
+    Fmi2(FmiRun),
+    /// Random FMI 3.0 call sequences against the FMU's shared library, or a replay of regression cases.
+    Fmi3(FmiRun),
 }
 
 fn main() -> ExitCode {
@@ -108,30 +182,8 @@ fn main() -> ExitCode {
             }
             all
         }
-        Run::Fmi2 { sequences, seed, library, model_description, replay, strict } => {
-            let fmu = match rotorbed_fuzz::fmi2::Fmu::load(&library, &model_description) {
-                Ok(f) => f,
-                Err(e) => {
-                    eprintln!("rotorbed-fuzz fmi2: {e}");
-                    return ExitCode::FAILURE;
-                }
-            };
-            println!("fmi2: {} of the {} functions exported", fmu.exported.len(), rotorbed_fuzz::fmi2::FUNCTIONS.len());
-            let report = match replay {
-                Some(path) => {
-                    println!("fmi2 --replay {}", path.display());
-                    let text = std::fs::read_to_string(&path).unwrap_or_default();
-                    rotorbed_fuzz::fmi2::replay(&fmu, &text)
-                }
-                None => {
-                    let seed = seed_or_clock(seed);
-                    println!("fmi2 --seed {seed} --sequences {sequences}");
-                    rotorbed_fuzz::fmi2::run(&fmu, seed, sequences)
-                }
-            };
-            report.print();
-            report.clean(strict)
-        }
+        Run::Fmi2(args) => fmi_run::<fmi2::Fmu, fmi3::Fmu>(&args, (FMI2, FMI3)),
+        Run::Fmi3(args) => fmi_run::<fmi3::Fmu, fmi2::Fmu>(&args, (FMI3, FMI2)),
     };
     println!("wall time {:.1} s", start.elapsed().as_secs_f64());
     if clean {
