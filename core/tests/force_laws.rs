@@ -31,7 +31,7 @@ use proptest::prelude::*;
 use rotorbed_core::forces::looseness::Looseness;
 use rotorbed_core::forces::oil_film::{ShortBearing, FILM_ECCENTRICITY_LIMIT};
 use rotorbed_core::forces::rub::Rub;
-use std::f64::consts::TAU;
+use std::f64::consts::{FRAC_PI_2, TAU};
 
 type Vec2 = [f64; 2];
 type Mat2 = [[f64; 2]; 2];
@@ -142,6 +142,49 @@ fn conditioning(b: &ShortBearing, pos: Vec2, vel: Vec2, speed: f64) -> f64 {
     }
 }
 
+/// Round-off amplification inside the closed-form π-film: with `x = s/√d`
+/// (`s` the film position along `t`, `d = 1 − |r̄|²`), `π/2 + atan x`
+/// cancels as `x → −∞` (the journal moving away from the film's pressure
+/// zone, near the wall), and with it the sums in `Φ_ss ∝ g (d + 3s²) + 3s`
+/// and `Φ_ns ∝ n (3gs + 2 + s²/e)`: each sum's relative error grows by the
+/// sum of its terms' magnitudes over its own.
+fn film_conditioning(b: &ShortBearing, pos: Vec2, vel: Vec2, speed: f64) -> f64 {
+    let c = b.clearance;
+    let mut r = [pos[0] / c, pos[1] / c];
+    let eps = norm(r);
+    if eps > FILM_ECCENTRICITY_LIMIT {
+        r = [r[0] * FILM_ECCENTRICITY_LIMIT / eps, r[1] * FILM_ECCENTRICITY_LIMIT / eps];
+    }
+    let w = [speed * r[0] - 2.0 * vel[1] / c, speed * r[1] + 2.0 * vel[0] / c];
+    if norm(w) == 0.0 {
+        return 1.0;
+    }
+    let t = [w[1] / norm(w), -w[0] / norm(w)];
+    let (s, d) = (dot(r, t), 1.0 - dot(r, r));
+    let e = d + s * s;
+    let x = s / d.sqrt();
+    let angle = FRAC_PI_2 + x.atan();
+    let g = angle / d.sqrt();
+    let ratio = |terms: &[f64]| terms.iter().map(|v| v.abs()).sum::<f64>() / terms.iter().sum::<f64>().abs();
+    let ss = ratio(&[g * (d + 3.0 * s * s), 3.0 * s]);
+    let ns = ratio(&[3.0 * g * s, 2.0, s * s / e]);
+    (FRAC_PI_2 + x.atan().abs()) / angle * ss.max(ns)
+}
+
+/// The size of the two parts the force sums, the film's and the wall's
+/// `−k_w (1 − 1/ε) r` (for `ε > 1`), and of the wall's stiffness (0 inside
+/// the wall). The parts can nearly cancel (a squeeze film pulling against
+/// the wall), so round-off is relative to them, not to their sum.
+fn parts(b: &ShortBearing, pos: Vec2, force: Vec2) -> (f64, f64) {
+    let eps = norm(pos) / b.clearance;
+    if eps <= 1.0 {
+        return (norm(force), 0.0);
+    }
+    let k = -b.wall_stiffness * (1.0 - 1.0 / eps);
+    let wall = [k * pos[0], k * pos[1]];
+    (norm(sub(force, wall)) + norm(wall), b.wall_stiffness)
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
 
@@ -156,17 +199,18 @@ proptest! {
         let q = rotation(angle);
         let f = b.force_and_tangent(pos, vel, speed);
         let g = b.force_and_tangent(apply(q, pos), apply(q, vel), speed);
-        let cond = conditioning(&b, pos, vel, speed);
+        let cond = conditioning(&b, pos, vel, speed) * film_conditioning(&b, pos, vel, speed);
         // The wall force k_w (1 − 1/ε) r loses relative precision as ε → 1.
         let wall_roundoff = 1e-14 * b.wall_stiffness * c;
         let err = norm(sub(g.force, apply(q, f.force)));
-        prop_assert!(err <= 1e-11 * cond * norm(f.force) + wall_roundoff,
+        let (size, k_w) = parts(&b, pos, f.force);
+        prop_assert!(err <= 1e-11 * cond * size + wall_roundoff,
             "force {:?}, rotated state gives {:?}, expected {:?} (error {err:e})", f.force, g.force, apply(q, f.force));
         if !near_kink(eps, 1e-9) {
             let (dp, dv) = (conjugate(q, f.d_position), conjugate(q, f.d_velocity));
             let e_p = mat_norm(mat_sub(g.d_position, dp));
             let e_v = mat_norm(mat_sub(g.d_velocity, dv));
-            prop_assert!(e_p <= 1e-9 * cond * mat_norm(dp) + wall_roundoff / c, "∂F/∂x {:?} vs {dp:?}", g.d_position);
+            prop_assert!(e_p <= 1e-9 * cond * (mat_norm(dp) + k_w) + wall_roundoff / c, "∂F/∂x {:?} vs {dp:?}", g.d_position);
             prop_assert!(e_v <= 1e-9 * cond * mat_norm(dv), "∂F/∂ẋ {:?} vs {dv:?}", g.d_velocity);
         }
     }
@@ -179,16 +223,17 @@ proptest! {
         let (pos, vel) = (polar(eps * c, phi), polar(rate * c, psi));
         let f = b.force_and_tangent(pos, vel, speed);
         let m = b.force_and_tangent(apply(MIRROR, pos), apply(MIRROR, vel), -speed);
-        let cond = conditioning(&b, pos, vel, speed);
+        let cond = conditioning(&b, pos, vel, speed) * film_conditioning(&b, pos, vel, speed);
         // Reflection is exact in floating point except for the sign of Ω's
         // products, so the tolerance is round-off only.
         let err = norm(sub(m.force, apply(MIRROR, f.force)));
-        prop_assert!(err <= 1e-12 * cond * norm(f.force) + 1e-14 * b.wall_stiffness * c,
+        let (size, k_w) = parts(&b, pos, f.force);
+        prop_assert!(err <= 1e-12 * cond * size + 1e-14 * b.wall_stiffness * c,
             "{:?} mirrored vs {:?}", f.force, m.force);
         if !near_kink(eps, 1e-9) {
             let dp = conjugate(MIRROR, f.d_position);
             let dv = conjugate(MIRROR, f.d_velocity);
-            prop_assert!(mat_norm(mat_sub(m.d_position, dp)) <= 1e-10 * cond * mat_norm(dp) + 1e-14 * b.wall_stiffness);
+            prop_assert!(mat_norm(mat_sub(m.d_position, dp)) <= 1e-10 * cond * (mat_norm(dp) + k_w) + 1e-14 * b.wall_stiffness);
             prop_assert!(mat_norm(mat_sub(m.d_velocity, dv)) <= 1e-10 * cond * mat_norm(dv));
         }
     }
