@@ -510,8 +510,13 @@ impl Report {
             states.len(),
             self.coverage.len() * states.len()
         );
-        for (f, seen) in self.coverage.iter().filter(|(_, s)| s.len() < states.len()) {
-            println!("    {f} never in {:?}", states.iter().filter(|s| !seen.contains(s)).collect::<Vec<_>>());
+        let short: Vec<_> = self.coverage.iter().filter(|(_, s)| s.len() < states.len()).collect();
+        if short.len() > 10 {
+            println!("    {} functions not called in every state (a short run)", short.len());
+        } else {
+            for (f, seen) in short {
+                println!("    {f} never in {:?}", states.iter().filter(|s| !seen.contains(s)).collect::<Vec<_>>());
+            }
         }
         self.illegal_status.print("illegal statuses");
         self.logging.print("logging findings");
