@@ -56,7 +56,7 @@ fn bench_step(c: &mut Criterion) {
     both(c, "ramp", &settled(8000.0, 0.2), |w| w + 1e-3);
 }
 
-/// The README's main job, core only: `rotorbed-runup` without its CSV.
+/// The README's main job, core only: `rotorbed runup` (what `scripts/run` runs) without its CSV and analyses.
 fn run_up(step: &mut dyn FnMut(&mut Simulator, f64, f64)) -> f64 {
     let mut sim = Simulator::new(Parameters::default()).expect("default parameters build");
     let (duration, top, rate) = (10.0, 10000.0 * RPM, 3200.0);

@@ -1374,8 +1374,8 @@ pub fn replay<V: Fmi>(fmu: &V, text: &str, trace: bool) -> Report {
 /// Serialized FMU states of a short run of `fmu` in each mode a state is
 /// saved in: Instantiated, InitializationMode, stepping at 0 and along
 /// 20 ms at 3000 rpm, StepFailed after a discarded jump to 1e9 rad/s,
-/// Terminated: the pool of [`Fmi::pool`], of this version's fuzzer and of
-/// the other's.
+/// Terminated: the pool of [`Common::pool`], of this version's fuzzer and
+/// of the other's. A run that fails part way gives the states before.
 pub fn harvest<V: Fmi>(fmu: &V) -> Result<Vec<Blob>, String> {
     let vars = &fmu.common().variables;
     let input = vars.real_input().ok_or("no Real input")?;
@@ -1420,8 +1420,14 @@ pub fn harvest<V: Fmi>(fmu: &V) -> Result<Vec<Blob>, String> {
                 }
             }
             fmu.set_reals(c, &[input], &[1e9]);
-            if fmu.step(c, t, 1e-3) == DISCARD {
-                save(St::StepFailed, t)?;
+            match fmu.step(c, t, 1e-3) {
+                DISCARD => save(St::StepFailed, t)?,
+                // Another model may take the jump (its input is no speed).
+                OK => {
+                    t += 1e-3;
+                    save(St::Stepping, t)?;
+                }
+                _ => return Err("the jump's step refused".to_string()),
             }
             if fmu.terminate(c) == OK {
                 save(St::Terminated, t)?;
@@ -1430,6 +1436,11 @@ pub fn harvest<V: Fmi>(fmu: &V) -> Result<Vec<Blob>, String> {
         })();
         fmu.free_instance(c);
         let _ = take_log();
-        result.map(|()| blobs)
+        // A run that stops early (another model, whose input is not a
+        // speed) still gives the states saved so far.
+        if let Err(why) = result {
+            eprintln!("the pool's run stopped early: {why}; {} states", blobs.len());
+        }
+        Ok(blobs)
     }
 }

@@ -10,6 +10,8 @@ macro_rules! say {
 
 pub mod campbell;
 pub mod modes;
+pub mod report;
+pub mod runup;
 pub mod simulate;
 pub mod sweep;
 pub mod validate;
@@ -20,6 +22,7 @@ use rotorbed_core::params::{Parameters, BOOLEAN_PARAMETERS, REAL_PARAMETERS};
 use rotorbed_core::{Outputs, Simulator};
 
 use crate::full::{FullShaft, N_FULL};
+use crate::reduction::Reduction;
 
 /// An error for people: one line, naming what is wrong.
 pub type CliError = String;
@@ -125,15 +128,16 @@ fn flatten(prefix: &str, table: &toml::Table, out: &mut Vec<(String, toml::Value
 }
 
 /// The CSV header of a record of every output: `time_s,speed_rpm,` then
-/// each output's name with `_` for `.` and its unit (`disk1_x_m`, …,
-/// `rub_normal_force_N`, `rub_contact`, `rotor_angle_rad`).
+/// each output's name with `_` for `.` and its unit without dots
+/// (`disk1_x_m`, …, `rub_normal_force_N`, `rub_contact`, `rotor_angle_rad`,
+/// `drive_torque_Nm`).
 pub fn csv_header() -> String {
     let columns = Outputs::NAMES.iter().zip(Outputs::UNITS).map(|(name, unit)| {
         let name = name.replace('.', "_");
         if unit == "1" {
             name
         } else {
-            format!("{name}_{unit}")
+            format!("{name}_{}", unit.replace('.', ""))
         }
     });
     ["time_s".to_string(), "speed_rpm".to_string()].into_iter().chain(columns).collect::<Vec<_>>().join(",")
@@ -184,17 +188,17 @@ impl AnySimulator {
     }
 
     /// The chosen model with `params`, continuing from `state` of the
-    /// reduced core (carried into the full model by [`crate::full::lift_state`]).
+    /// reduced core (carried into the full model by [`Reduction::lift_state`]).
     pub fn from_reduced_state(
         kind: ModelKind,
         params: Parameters,
         state: &rotorbed_core::State,
-        reduction: &crate::reduction::Reduction,
+        reduction: &Reduction,
     ) -> Result<Self, CliError> {
         let mut sim = Self::new(kind, params)?;
         match &mut sim {
             AnySimulator::Reduced(s) => s.set_state(*state),
-            AnySimulator::Full(s) => s.set_state(crate::full::lift_state(reduction, state)),
+            AnySimulator::Full(s) => s.set_state(reduction.lift_state(state)),
         }
         Ok(sim)
     }
