@@ -14,6 +14,7 @@
 
 use core::f64::consts::TAU;
 
+use crate::forces::drive_torque::SHAFT_POLAR_INERTIA;
 use crate::params::Parameters;
 use crate::reduced::{N_DOF, N_NONLINEAR, N_PAIRS};
 use crate::state::State;
@@ -37,6 +38,7 @@ pub use load::RotorLoad;
 pub(crate) use model::Model;
 pub use model::RotorModel;
 pub use outputs::Outputs;
+use outputs::SpinImpulse;
 pub use reference::Reference;
 
 /// The faulted rotor, ready to step: by default the core's reduced model
@@ -114,7 +116,8 @@ impl<const N: usize, const H: usize> Simulator<N, H> {
         const { assert!(N == 2 * H + 2, "a model of H pairs has 2H + 2 coordinates") };
         params.validate()?;
         let mut model = Model::healthy(params, model)?;
-        let state = model.place_at_rest()?;
+        let mut state = model.place_at_rest()?;
+        state.drive_torque = torque_at_rest(&model, &state)?;
         Ok(Self { model, engine: Lean::NEW, state, last_stats: StepStats::default() })
     }
 
@@ -125,8 +128,10 @@ impl<const N: usize, const H: usize> Simulator<N, H> {
     pub fn rebuild(&mut self, params: Parameters) -> Result<(), BuildError> {
         params.validate()?;
         let mut model = Model::healthy(params, self.model.rotor)?;
-        self.state = model.place_at_rest()?;
+        let mut state = model.place_at_rest()?;
+        state.drive_torque = torque_at_rest(&model, &state)?;
         self.model = model;
+        self.state = state;
         self.engine.reset();
         self.last_stats = StepStats::default();
         Ok(())
@@ -141,6 +146,12 @@ impl<const N: usize, const H: usize> Simulator<N, H> {
     /// analyses).
     pub fn dynamics(&self) -> LinearDynamics<N> {
         self.model.dense_dynamics()
+    }
+
+    /// The weight of the shaft, discs and pedestal on every coordinate, N
+    /// (the static load; gravity in `−y`).
+    pub fn weight(&self) -> nalgebra::SVector<f64, N> {
+        self.model.weight()
     }
 
     /// The equations of motion linearised about the present state: the
@@ -193,6 +204,43 @@ impl<const N: usize, const H: usize> Simulator<N, H> {
         let Self { model, engine, state, last_stats } = self;
         drive(model, engine, state, last_stats, interval, speed)
     }
+
+    /// [`Simulator::step`] after a jump of the speed to `start_speed` at the
+    /// step's start (the displacements and velocities stay): the speed goes
+    /// linearly from `start_speed` to `end_speed` (rad/s). The jump's
+    /// angular impulse `I_p ΔΩ` counts in the step's mean drive torque
+    /// (the `drive.torque` output), so that over any sequence of steps
+    /// `Σ T̄ h = I_p ΔΩ + ∫ (drag + rub + unbalance) dt`.
+    pub fn step_from(&mut self, interval: f64, start_speed: f64, end_speed: f64) -> Result<(), StepError> {
+        if !start_speed.is_finite() {
+            return Err(StepError::InvalidSpeed(start_speed));
+        }
+        let before = self.state;
+        self.state.speed = start_speed;
+        let result = self.step(interval, end_speed);
+        match result {
+            Ok(()) => {
+                self.state.drive_torque += SHAFT_POLAR_INERTIA * (start_speed - before.speed) / interval;
+            }
+            Err(_) => self.state = before,
+        }
+        result
+    }
+}
+
+/// The drive torque before any step (the torque that holds the rotor at
+/// rest in `state`, N·m), or the error of a start that is not finite (a
+/// model built of extreme parameters can leave the accelerations, and with
+/// them the torque, infinite or NaN).
+fn torque_at_rest<const N: usize, const H: usize>(model: &Model<H>, state: &State<N>) -> Result<f64, BuildError> {
+    let torque = SpinImpulse::new(model, state).at_start();
+    let k = &state.kinematics;
+    let finite = |v: &nalgebra::SVector<f64, N>| v.iter().all(|x| x.is_finite());
+    if finite(&k.displacement) && finite(&k.velocity) && finite(&k.acceleration) && torque.is_finite() {
+        Ok(torque)
+    } else {
+        Err(BuildError::NotFinite(model.params.initial_speed))
+    }
 }
 
 /// [`Simulator::step`] with the stepping algorithm `engine`: splits the
@@ -226,6 +274,7 @@ fn drive<const N: usize, const H: usize>(
     let h = interval / steps as f64;
     let start = *state;
     let (speed0, accel) = (start.speed, (speed - start.speed) / interval);
+    let mut spin = SpinImpulse::new(model, &start);
     *last_stats = StepStats::default();
     for k in 1..=steps {
         let speed_k = speed0 + (speed - speed0) * (k as f64 / steps as f64);
@@ -239,13 +288,14 @@ fn drive<const N: usize, const H: usize>(
                 return Err(StepError::Solver { time, cause });
             }
         }
-        state.contact_force = model.close_contact(&mut state.kinematics, h, speed_k, state.multiplier);
+        state.contact_force = spin.close_step(model, &mut state.kinematics, &step, state.multiplier);
         state.rotor_angle = phi.rem_euclid_tau();
         state.speed = speed_k;
         state.time = start.time + interval * (k as f64 / steps as f64);
     }
     // Land exactly on the requested speed.
     state.speed = speed;
+    state.drive_torque = spin.mean(interval, speed - speed0);
     Ok(())
 }
 

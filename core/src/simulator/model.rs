@@ -235,15 +235,20 @@ impl<const H: usize> Model<H> {
     /// model's layout: weight and unbalance (half of each disc's on each of
     /// its two nodes).
     pub(crate) fn external_load<const N: usize>(&self, phi: f64, speed: f64, accel: f64) -> SVector<f64, N> {
-        let g = self.params.gravity;
-        let shaft: [C; H] = core::array::from_fn(|i| C::new(0.0, g * self.rotor.weight_per_g[i]));
-        let mut f = pairs::assemble(&shaft, self.pedestal_weight());
+        let mut f = self.weight();
         let [ux, uy] = self.unbalance(phi, speed, accel);
         for &i in &self.disc_nodes {
             f[i] += ux;
             f[i + 1] += uy;
         }
         f
+    }
+
+    /// The weight of the shaft, discs and pedestal in the model's layout, N.
+    pub(crate) fn weight<const N: usize>(&self) -> SVector<f64, N> {
+        let g = self.params.gravity;
+        let shaft: [C; H] = core::array::from_fn(|i| C::new(0.0, g * self.rotor.weight_per_g[i]));
+        pairs::assemble(&shaft, self.pedestal_weight())
     }
 
     /// The pedestal's weight, N (x, y).
