@@ -336,7 +336,7 @@ pub fn run(seed: u64, sets: u64) -> Report {
                 continue;
             }
             (Err(e), None) => {
-                *report.refused_unnamed.entry(kind(&e)).or_default() += 1;
+                *report.refused_unnamed.entry(format!("{} ({mode})", kind(&e))).or_default() += 1;
                 report.unnamed_examples.add(case, format!("{e} ({mode})"));
                 continue;
             }

@@ -42,7 +42,9 @@ impl std::error::Error for StepError {}
 pub enum BuildError {
     /// A parameter is out of range.
     Parameter(ParamError),
-    /// No static equilibrium was found at this speed (rad/s).
+    /// No static equilibrium was found at this speed (rad/s): parameters far
+    /// from the default rotor's (a bearing of 3 µm clearance and 70 mm length
+    /// on a 1.4 mm journal, a disc pressed into a casing not centred on it).
     NoEquilibrium(f64),
     /// The mass matrix is singular.
     SingularMass,
@@ -56,7 +58,12 @@ impl fmt::Display for BuildError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             BuildError::Parameter(e) => e.fmt(f),
-            BuildError::NoEquilibrium(w) => write!(f, "no static equilibrium found at speed {w} rad/s"),
+            BuildError::NoEquilibrium(w) => write!(
+                f,
+                "no static equilibrium found at speed {w} rad/s: the solver balanced the weight on the oil films, \
+                 bearing walls, casing and pedestal support from none of its starts (check the bearing, rub and \
+                 looseness parameters)"
+            ),
             BuildError::SingularMass => write!(f, "the mass matrix is singular"),
             BuildError::NotFinite(w) => write!(
                 f,

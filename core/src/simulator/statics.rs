@@ -11,8 +11,12 @@ use crate::reduced::{N_NONLINEAR, RUB_NODE};
 use crate::state::State;
 use crate::stepper::{Kinematics, NonlinearLoad};
 
-/// Iteration limit of the static-equilibrium solver.
+/// Iteration limit of the static-equilibrium solver (trial steps, taken
+/// or refused).
 const STATIC_MAX_ITERATIONS: u32 = 400;
+
+/// Largest growth of the residual a static step may make and be taken.
+const GROWTH_TAKEN: f64 = 2.0;
 
 type NlMatrix = SMatrix<f64, N_NONLINEAR, N_NONLINEAR>;
 
@@ -202,25 +206,60 @@ impl<const H: usize> Model<H> {
 
     /// Static equilibrium `K u = f_weight + f_nl(u, 0)` at `speed` with the
     /// load as currently configured, by Newton's method with pseudo-transient
-    /// continuation: `(K_T + μ M) Δ = −R` with `μ` shrinking as the residual
-    /// falls (the shaft floats freely until the film or the wall holds it,
-    /// so `K_T` alone is singular at first). Converged when the forces
-    /// balance to 1e-10 of the weight.
+    /// continuation: `(K_T + μ M) Δ = −R` (the shaft floats freely until the
+    /// film or the wall holds it, so `K_T` alone is singular at first).
+    ///
+    /// * A trial step that at most doubles the residual is taken and `μ`
+    ///   shrinks with the residual, at least twofold: through a free fall
+    ///   (the residual stays the weight) the pseudo time step grows
+    ///   geometrically, however light the rotor or wide the clearance. A
+    ///   step that grows the residual more (a stiff wall or film overshot)
+    ///   is refused and tried again with `μ` ten times larger.
+    /// * A journal on its bearing wall is moved round the wall, not along
+    ///   its tangent ([`Self::round_the_wall`]).
+    /// * Converged when the forces balance to 1e-10 of the weight, or to
+    ///   the rounding of the internal forces where these dwarf the weight
+    ///   (a light rotor, a stiff wall).
+    ///
+    /// From `start`; where that fails, from the shaft lying on the bearing
+    /// walls on the side gravity pulls it to (what suits a rotor at rest or
+    /// slow: from an equilibrium at speed, where the film holds the journals
+    /// off to the side, a journal slides down a stiff wall only in short
+    /// steps), then from the centred shaft (what suits a film so stiff that
+    /// it holds the journals near the centre). At most
+    /// `3 × STATIC_MAX_ITERATIONS` trial steps in all.
     #[cold]
     #[inline(never)]
     fn static_equilibrium(&self, speed: f64, start: Position<H>) -> Option<Position<H>> {
+        let drop = -self.params.bearing.clearance * sign(self.params.gravity);
+        let resting = Position { shaft: [C::new(0.0, drop); H], pedestal: [0.0; 2] };
+        let centred = Position { shaft: [C::ZERO; H], pedestal: [0.0; 2] };
+        self.settle(speed, start).or_else(|| self.settle(speed, resting)).or_else(|| self.settle(speed, centred))
+    }
+
+    /// The iteration of [`Self::static_equilibrium`] from `start`.
+    #[cold]
+    #[inline(never)]
+    fn settle(&self, speed: f64, start: Position<H>) -> Option<Position<H>> {
         let mut u = start;
         let (mut r, mut t) = self.static_residual(&u, speed);
         // Forces balanced to 1e-10 of the weight (the shaft's is ~28 N).
         let g = self.params.gravity;
         let weight2 = self.rotor.weight_per_g.iter().map(|w| (g * w) * (g * w)).sum::<f64>()
             + (self.pedestal.mass * g) * (self.pedestal.mass * g);
-        let tolerance = 1e-10 * libm::sqrt(weight2).max(1.0);
+        let balance = 1e-10 * libm::sqrt(weight2).max(1.0);
+        // ... or to rounding, where the internal forces dwarf the weight (a
+        // light rotor, or a stiff wall): 1e-15 (≈ 5 ulp) of |K| |u| + |T| |q|.
+        let k_norm = (0..H)
+            .map(|i| (0..H).map(|j| libm::fabs(self.rotor.stiffness[(i, j)])).sum::<f64>())
+            .fold(self.pedestal.stiffness[0].max(self.pedestal.stiffness[1]), f64::max);
+        let rounding =
+            |u: &Position<H>, t: &NlMatrix| 1e-15 * (k_norm * libm::sqrt(u.norm2()) + t.amax() * u.nonlinear().norm());
         // μ starts as a 1 ms pseudo time step on the mass.
         let mut mu = 1e6;
         for _ in 0..STATIC_MAX_ITERATIONS {
             let norm = libm::sqrt(r.norm2());
-            if norm <= tolerance {
+            if norm <= balance.max(rounding(&u, &t)) {
                 let finite = u.shaft.iter().all(|z| z.re.is_finite() && z.im.is_finite())
                     && u.pedestal.iter().all(|p| p.is_finite());
                 return finite.then_some(u);
@@ -230,18 +269,57 @@ impl<const H: usize> Model<H> {
                 shaft: core::array::from_fn(|i| u.shaft[i].sub(delta.shaft[i])),
                 pedestal: core::array::from_fn(|c| u.pedestal[c] - delta.pedestal[c]),
             };
+            let trial = self.round_the_wall(&u, trial);
             let (r_trial, t_trial) = self.static_residual(&trial, speed);
             let ratio = libm::sqrt(r_trial.norm2()) / norm;
-            // Switched evolution relaxation: μ follows the residual (at most
-            // 5× smaller or 10× larger a step), so the pseudo time step grows
-            // as the residual falls; while the shaft still falls freely the
-            // residual stays at its weight and μ stays.
-            if !ratio.is_finite() {
-                return None;
+            if ratio <= GROWTH_TAKEN {
+                mu *= (0.5 * ratio).clamp(0.1, 1.0);
+                (u, r, t) = (trial, r_trial, t_trial);
+            } else {
+                mu *= 10.0;
+                if !mu.is_finite() {
+                    return None;
+                }
             }
-            mu *= ratio.clamp(0.2, 10.0);
-            (u, r, t) = (trial, r_trial, t_trial);
         }
         None
+    }
+}
+
+impl<const H: usize> Model<H> {
+    /// `trial`, a Newton step from `u`, with each journal that lies on its
+    /// bearing wall at `u` moved round the wall rather than along its
+    /// tangent: the step's radial part as it is, its tangential part turned
+    /// onto the circle. Along the tangent line the journal would sink into
+    /// the wall by the square of the step over twice the clearance, which a
+    /// stiff wall answers with a force that refuses all but tiny steps; the
+    /// two moves differ by that square only, so near the equilibrium the
+    /// iteration converges as Newton's does.
+    fn round_the_wall(&self, u: &Position<H>, mut trial: Position<H>) -> Position<H> {
+        let c = self.params.bearing.clearance;
+        // Left journal: shaft pair 0; right: pair 1, relative to the pedestal.
+        for (pair, on_pedestal) in [(0, false), (1, true)] {
+            let base = |p: &Position<H>| if on_pedestal { C::new(p.pedestal[0], p.pedestal[1]) } else { C::ZERO };
+            let (from, to) = (u.shaft[pair].sub(base(u)), trial.shaft[pair].sub(base(&trial)));
+            let (r0, r1) = (libm::sqrt(from.norm2()), libm::sqrt(to.norm2()));
+            if r0 < c || r1 == 0.0 {
+                continue;
+            }
+            let d = to.sub(from);
+            let radius = r0 + (d.re * from.re + d.im * from.im) / r0;
+            trial.shaft[pair] = base(&trial).add(to.scale(radius / r1));
+        }
+        trial
+    }
+}
+
+/// `1`, `−1` or `0` by the sign of `x`.
+fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
     }
 }
