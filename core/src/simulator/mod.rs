@@ -113,11 +113,7 @@ impl<const N: usize, const H: usize> Simulator<N, H> {
     /// a table in flash) and places the rotor at rest in its static
     /// equilibrium at `params.initial_speed`.
     pub fn with_model(params: Parameters, model: &'static RotorModel<H>) -> Result<Self, BuildError> {
-        const { assert!(N == 2 * H + 2, "a model of H pairs has 2H + 2 coordinates") };
-        params.validate()?;
-        let mut model = Model::healthy(params, model)?;
-        let mut state = model.place_at_rest()?;
-        state.drive_torque = torque_at_rest(&model, &state)?;
+        let (model, state) = built(params, model)?;
         Ok(Self { model, engine: Lean::NEW, state, last_stats: StepStats::default() })
     }
 
@@ -126,10 +122,7 @@ impl<const N: usize, const H: usize> Simulator<N, H> {
     /// was. A simulator kept in one place (a microcontroller's RAM) is
     /// rebuilt without moving it.
     pub fn rebuild(&mut self, params: Parameters) -> Result<(), BuildError> {
-        params.validate()?;
-        let mut model = Model::healthy(params, self.model.rotor)?;
-        let mut state = model.place_at_rest()?;
-        state.drive_torque = torque_at_rest(&model, &state)?;
+        let (model, state) = built(params, self.model.rotor)?;
         self.model = model;
         self.state = state;
         self.engine.reset();
@@ -228,18 +221,25 @@ impl<const N: usize, const H: usize> Simulator<N, H> {
     }
 }
 
-/// The drive torque before any step (the torque that holds the rotor at
-/// rest in `state`, N·m), or the error of a start that is not finite (a
-/// model built of extreme parameters can leave the accelerations, and with
-/// them the torque, infinite or NaN).
-fn torque_at_rest<const N: usize, const H: usize>(model: &Model<H>, state: &State<N>) -> Result<f64, BuildError> {
-    let torque = SpinImpulse::new(model, state).at_start();
+/// The model of `params` (checked) on `rotor` and the rotor at rest in its
+/// static equilibrium, with the drive torque that holds it there; or the
+/// error of a start that is not finite (extreme parameters can leave the
+/// accelerations, and with them the torque, infinite or NaN).
+fn built<const N: usize, const H: usize>(
+    params: Parameters,
+    rotor: &'static RotorModel<H>,
+) -> Result<(Model<H>, State<N>), BuildError> {
+    const { assert!(N == 2 * H + 2, "a model of H pairs has 2H + 2 coordinates") };
+    params.validate()?;
+    let mut model = Model::healthy(params, rotor)?;
+    let mut state = model.place_at_rest()?;
+    state.drive_torque = SpinImpulse::new(&model, &state).at_start();
     let k = &state.kinematics;
     let finite = |v: &nalgebra::SVector<f64, N>| v.iter().all(|x| x.is_finite());
-    if finite(&k.displacement) && finite(&k.velocity) && finite(&k.acceleration) && torque.is_finite() {
-        Ok(torque)
+    if finite(&k.displacement) && finite(&k.velocity) && finite(&k.acceleration) && state.drive_torque.is_finite() {
+        Ok((model, state))
     } else {
-        Err(BuildError::NotFinite(model.params.initial_speed))
+        Err(BuildError::NotFinite(params.initial_speed))
     }
 }
 
