@@ -165,3 +165,39 @@ fn continuous_across_the_film_limit_and_finite_on_the_wall() {
         assert!(on_wall.is_finite() && (on_wall - projected).abs() <= 1e-9 * projected.abs().max(1e-12));
     }
 }
+
+/// The film state the drag reads (`ShortBearing::film`) is the force law's:
+/// inside the wall its force is `ShortBearing::force` bit for bit; beyond
+/// the wall the law's force less the film's is the wall's radial
+/// `−k_w (ε − 1) c e_r`; its position is the journal's inside `ε_s` and the
+/// radial projection onto `ε_s` beyond, with `1 − ε²` of that position.
+#[test]
+fn the_film_state_is_the_force_laws() {
+    let mut rng = SplitMix(47);
+    let c = B.clearance;
+    for i in 0..2000 {
+        let eps = 1.2 * rng.uniform();
+        let (phi, vel_angle) = (2.0 * PI * rng.uniform(), 2.0 * PI * rng.uniform());
+        let pos = polar(eps * c, phi);
+        let omega = if i % 7 == 0 { 0.0 } else { rng.sign() * 1200.0 * rng.uniform() };
+        let vel = polar(3.0 * 1200.0 * c * rng.uniform(), vel_angle);
+        let film = B.film(pos, vel, omega);
+        let force = B.force(pos, vel, omega);
+        let eps_film = eps.min(FILM_ECCENTRICITY_LIMIT);
+        let e_r = polar(1.0, phi);
+        for k in 0..2 {
+            assert!((film.position[k] - eps_film * c * e_r[k]).abs() < 1e-15 * c, "{i}: {:?}", film.position);
+        }
+        assert!((film.one_minus_eps2 - (1.0 - eps_film * eps_film)).abs() < 1e-14, "{i}");
+        if eps < 1.0 {
+            assert_eq!(film.force, force, "{i}: ε = {eps}");
+        } else {
+            let wall = B.wall_stiffness * (eps - 1.0) * c;
+            for k in 0..2 {
+                let expected = -wall * e_r[k];
+                let scale = wall + force[0].abs() + force[1].abs();
+                assert!((force[k] - film.force[k] - expected).abs() < 1e-12 * scale, "{i}: ε = {eps}");
+            }
+        }
+    }
+}

@@ -26,7 +26,7 @@
 //! lateral coordinates and pass no moment about the spin axis).
 
 use crate::assembly::{assemble_shaft, ShaftMatrix};
-use crate::forces::oil_film::{ShortBearing, FILM_ECCENTRICITY_LIMIT};
+use crate::forces::oil_film::ShortBearing;
 use crate::forces::rub::{smoothed_sign, Rub};
 use crate::geometry::{shaft_dof, NodeDof, DENSITY, ELEMENT_DIAMETER, ELEMENT_LENGTH, N_ELEMENTS, N_SHAFT_NODES};
 use core::f64::consts::{PI, TAU};
@@ -119,30 +119,21 @@ pub fn shaft_polar_inertia() -> f64 {
 ///   `T_journal − T_bearing = e W sin φ` of the film's moment balance).
 ///
 /// `ε`, `r` and `F` are those of the film law (module `oil_film`): beyond
-/// `ε_s` = [`FILM_ECCENTRICITY_LIMIT`] the film is taken at the radially
+/// `ε_s` = [`crate::forces::oil_film::FILM_ECCENTRICITY_LIMIT`] the film is taken at the radially
 /// projected position, as its force is; the wall force beyond `ε = 1` is
 /// radial and adds no moment. Neglected: the journal centre's own velocity
 /// in the Couette shear (`ė/(ΩR)` ~ c/R against `ΩR`) and the film's
 /// curvature (c/R = 0.03). Checked against a quadrature of `τ_j` in
 /// `core/tests/drive_torque.rs`.
 pub fn bearing_drag(bearing: &ShortBearing, position: [f64; 2], velocity: [f64; 2], speed: f64) -> f64 {
-    let c = bearing.clearance;
+    // One evaluation of the film law: its position (projected beyond ε_s),
+    // `1 − ε²` there and its force (the wall's, radial, has no moment).
+    let film = bearing.film(position, velocity, speed);
     let r = 0.5 * bearing.diameter;
-    let eps = libm::hypot(position[0], position[1]) / c;
-    // The film position's scale: 1 inside ε_s, ε_s/ε beyond.
-    let (eps_film, scale) = if eps > FILM_ECCENTRICITY_LIMIT {
-        (FILM_ECCENTRICITY_LIMIT, FILM_ECCENTRICITY_LIMIT / eps)
-    } else {
-        (eps, 1.0)
-    };
-    let couette =
-        TAU * bearing.viscosity * speed * r * r * r * bearing.length / (c * libm::sqrt(1.0 - eps_film * eps_film));
-    if speed == 0.0 && velocity == [0.0, 0.0] {
-        // No wedge, no squeeze: no pressure (and no wall moment to round off).
-        return couette;
-    }
-    let f = bearing.force(position, velocity, speed);
-    couette + 0.5 * scale * (position[0] * f[1] - position[1] * f[0])
+    let couette = TAU * bearing.viscosity * speed * r * r * r * bearing.length
+        / (bearing.clearance * libm::sqrt(film.one_minus_eps2));
+    let [x, y] = film.position;
+    couette + 0.5 * (x * film.force[1] - y * film.force[0])
 }
 
 /// Friction torque of the casing on disc 2, N·m, positive against the slip
@@ -157,8 +148,13 @@ pub fn bearing_drag(bearing: &ShortBearing, position: [f64; 2], velocity: [f64; 
 /// from the casing centre (m), `velocity` its velocity (m/s), `speed` Ω
 /// (rad/s), `normal_force` the contact's `F_n` (N, ≥ 0).
 pub fn rub_torque(rub: &Rub, position: [f64; 2], velocity: [f64; 2], speed: f64, normal_force: f64) -> f64 {
+    // Clear of the casing (the step's common case): no friction, and no
+    // square root to take.
+    if normal_force.is_nan() || normal_force <= 0.0 {
+        return 0.0;
+    }
     let r = libm::hypot(position[0], position[1]);
-    if !(normal_force > 0.0 && r > 0.0) {
+    if r.is_nan() || r <= 0.0 {
         return 0.0;
     }
     let t = [-position[1] / r, position[0] / r];
@@ -185,6 +181,15 @@ pub fn rub_torque(rub: &Rub, position: [f64; 2], velocity: [f64; 2], speed: f64,
 /// `β`, its mean is `m e Ω² A sin β`: the power the lateral damping takes.
 pub fn unbalance_torque(me: f64, phi: f64, acceleration: [f64; 2], gravity: f64) -> f64 {
     let (s, c) = libm::sincos(phi);
+    unbalance_torque_along(me, [c, s], acceleration, gravity)
+}
+
+/// [`unbalance_torque`] with the unbalance's direction `(cos φ, sin φ)`
+/// given. The torque is linear in `me` and in the acceleration, so the
+/// unbalances of several sections at one angle are one call with their sum
+/// of `me` at their mean acceleration.
+pub fn unbalance_torque_along(me: f64, direction: [f64; 2], acceleration: [f64; 2], gravity: f64) -> f64 {
+    let [c, s] = direction;
     me * ((acceleration[1] + gravity) * c - acceleration[0] * s)
 }
 

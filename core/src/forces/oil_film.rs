@@ -148,6 +148,19 @@ pub struct ShortBearing {
 
 pub use super::ForceTangent;
 
+/// The oil film at a journal's state ([`ShortBearing::film`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FilmState {
+    /// The film's journal position relative to the housing, m: the journal's
+    /// own inside `ε_s`, projected radially onto `ε_s` beyond it.
+    pub position: [f64; 2],
+    /// `1 − ε²` at that position.
+    pub one_minus_eps2: f64,
+    /// The film force on the journal, N (the wall's, beyond `ε = 1`, not
+    /// included).
+    pub force: [f64; 2],
+}
+
 /// The state reduced to what the film law needs, after the regularisation.
 struct Reduced {
     /// `1/c`, 1/m.
@@ -286,6 +299,21 @@ impl ShortBearing {
         let red = self.reduce(position, velocity, speed);
         let film = film(red.r, red.w);
         Self::total(&red, &film)
+    }
+
+    /// The film alone (no wall) at the journal's state: what the drag torque
+    /// needs of it ([`crate::forces::drive_torque::bearing_drag`]), from the
+    /// one evaluation that [`ShortBearing::force`] makes.
+    #[must_use]
+    pub fn film(&self, position: [f64; 2], velocity: [f64; 2], speed: f64) -> FilmState {
+        let red = self.reduce(position, velocity, speed);
+        let film = film(red.r, red.w);
+        let c = self.clearance;
+        FilmState {
+            position: [c * red.r[0], c * red.r[1]],
+            one_minus_eps2: film.d,
+            force: [red.sigma0 * film.f[0], red.sigma0 * film.f[1]],
+        }
     }
 
     /// The same force (bit for bit equal to [`ShortBearing::force`]) and its

@@ -14,6 +14,14 @@
 /// (rad), speed `speed` (rad/s) and angular acceleration `accel` (rad/s²).
 pub fn unbalance_force(me: f64, phi: f64, speed: f64, accel: f64) -> [f64; 2] {
     let (s, c) = libm::sincos(phi);
+    unbalance_force_along(me, [c, s], speed, accel)
+}
+
+/// [`unbalance_force`] with the unbalance's direction `(cos φ, sin φ)`
+/// given, so that the loads and the drive torque of one instant share one
+/// `sincos`.
+pub fn unbalance_force_along(me: f64, direction: [f64; 2], speed: f64, accel: f64) -> [f64; 2] {
+    let [c, s] = direction;
     let w2 = speed * speed;
     [me * (w2 * c + accel * s), me * (w2 * s - accel * c)]
 }

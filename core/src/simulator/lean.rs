@@ -214,7 +214,7 @@ impl<const N: usize, const H: usize> Engine<N, H> for Lean<H> {
         step: &InternalStep,
         lambda: &mut f64,
     ) -> Result<StepStats, NewmarkError> {
-        let InternalStep { h, speed, accel, angle } = *step;
+        let InternalStep { h, speed, accel, direction, .. } = *step;
         let (op, work) = (&mut self.operator, &mut self.work);
         if op.h != h.to_bits() {
             op.prepare(model, h)?;
@@ -236,7 +236,7 @@ impl<const N: usize, const H: usize> Engine<N, H> for Lean<H> {
             xm[i] = combine(i, [a0, a2, a3]).add(y[i].scale(alpha));
         }
         let q = 2 * PEDESTAL_PAIR;
-        let [ux, uy] = model.unbalance(angle, speed, accel);
+        let [ux, uy] = model.unbalance(direction, speed, accel);
         let vt = &op.pencil.vt;
         let mut eigen = [C::ZERO; H];
         for (kk, e) in eigen.iter_mut().enumerate() {

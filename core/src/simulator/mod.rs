@@ -63,8 +63,11 @@ pub(crate) struct InternalStep {
     pub speed: f64,
     /// Angular acceleration during the step, rad/s².
     pub accel: f64,
-    /// Rotor angle at the end of the step, rad (unwrapped).
+    /// Rotor angle φ at the end of the step, rad (unwrapped).
     pub angle: f64,
+    /// `(cos φ, sin φ)`: the unbalances' direction at the end of the step,
+    /// for the loads and the drive torque alike (one `sincos` a step).
+    pub direction: [f64; 2],
 }
 
 /// A stepping algorithm: the Newmark–Newton solve of one internal step.
@@ -279,7 +282,8 @@ fn drive<const N: usize, const H: usize>(
     for k in 1..=steps {
         let speed_k = speed0 + (speed - speed0) * (k as f64 / steps as f64);
         let phi = state.rotor_angle + 0.5 * h * (state.speed + speed_k);
-        let step = InternalStep { h, speed: speed_k, accel, angle: phi };
+        let (sin, cos) = libm::sincos(phi);
+        let step = InternalStep { h, speed: speed_k, accel, angle: phi, direction: [cos, sin] };
         let time = state.time + h;
         match engine.advance(model, &mut state.kinematics, &step, &mut state.multiplier) {
             Ok(stats) => last_stats.accumulate(stats),

@@ -24,7 +24,7 @@ use super::BuildError;
 use crate::forces::looseness::Looseness;
 use crate::forces::oil_film::ShortBearing;
 use crate::forces::rub::Rub;
-use crate::forces::unbalance::unbalance_force;
+use crate::forces::unbalance::unbalance_force_along;
 use crate::linalg::Cholesky;
 use crate::params::{LoosenessParameters, Parameters};
 use crate::reduced::{self, matrices, DISC1, DISC2, N_PAIRS, N_SHAFT, PEDESTAL, RUB_NODE};
@@ -236,7 +236,8 @@ impl<const H: usize> Model<H> {
     /// its two nodes).
     pub(crate) fn external_load<const N: usize>(&self, phi: f64, speed: f64, accel: f64) -> SVector<f64, N> {
         let mut f = self.weight();
-        let [ux, uy] = self.unbalance(phi, speed, accel);
+        let (s, c) = libm::sincos(phi);
+        let [ux, uy] = self.unbalance([c, s], speed, accel);
         for &i in &self.disc_nodes {
             f[i] += ux;
             f[i + 1] += uy;
@@ -257,9 +258,10 @@ impl<const H: usize> Model<H> {
     }
 
     /// The unbalance force on each of the four disc nodes (half a disc's),
-    /// N, at rotor angle `phi`, speed and acceleration.
-    pub(crate) fn unbalance(&self, phi: f64, speed: f64, accel: f64) -> [f64; 2] {
-        unbalance_force(0.5 * self.params.unbalance, phi, speed, accel)
+    /// N, with the unbalance along `direction` = (cos φ, sin φ) of the rotor
+    /// angle φ, at the speed and acceleration.
+    pub(crate) fn unbalance(&self, direction: [f64; 2], speed: f64, accel: f64) -> [f64; 2] {
+        unbalance_force_along(0.5 * self.params.unbalance, direction, speed, accel)
     }
 
     /// `M_h⁻¹` as a Cholesky factorisation.

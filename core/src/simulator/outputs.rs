@@ -2,7 +2,7 @@
 //! and the drive torque with the bookkeeping of a step that gives it.
 
 use super::{InternalStep, Model, Simulator};
-use crate::forces::drive_torque::{bearing_drag, rub_torque, unbalance_torque, DriveTorque, SHAFT_POLAR_INERTIA};
+use crate::forces::drive_torque::{bearing_drag, rub_torque, unbalance_torque_along, DriveTorque, SHAFT_POLAR_INERTIA};
 use crate::reduced::{LEFT_JOURNAL, PEDESTAL, RIGHT_JOURNAL, RUB_NODE};
 use crate::state::State;
 use crate::stepper::Kinematics;
@@ -124,14 +124,15 @@ impl<const N: usize, const H: usize> Simulator<N, H> {
 
 /// The torque terms of the spin equation at one instant (N·m, the inertia
 /// left at 0): both journals' drag, the rub's friction (compliant casing;
-/// `λ` the rub multiplier) and both discs' unbalances (half of each on each
-/// of its two nodes, as the lateral unbalance force), at the kinematics `k`,
-/// speed `speed` (rad/s) and rotor angle `angle` (rad).
+/// `λ` the rub multiplier; none clear of the casing) and both discs'
+/// unbalances (half of each on each of its two nodes, as the lateral
+/// unbalance force), at the kinematics `k`, speed `speed` (rad/s) and the
+/// unbalances' direction `(cos φ, sin φ)` of the rotor angle φ.
 fn torque_terms<const N: usize, const H: usize>(
     model: &Model<H>,
     k: &Kinematics<N>,
     speed: f64,
-    angle: f64,
+    direction: [f64; 2],
     lambda: f64,
 ) -> DriveTorque {
     let load = &model.load;
@@ -150,9 +151,15 @@ fn torque_terms<const N: usize, const H: usize>(
         }
         None => 0.0,
     };
-    let half = 0.5 * model.params.unbalance;
-    let unbalance =
-        model.disc_nodes.iter().map(|&i| unbalance_torque(half, angle, pair(a, i), model.params.gravity)).sum();
+    // The torque is linear in the accelerations: all four half unbalances at
+    // the mean acceleration of their nodes.
+    let mut sum = [0.0; 2];
+    for &i in &model.disc_nodes {
+        sum = [sum[0] + a[i], sum[1] + a[i + 1]];
+    }
+    let n = model.disc_nodes.len() as f64;
+    let mean = [sum[0] / n, sum[1] / n];
+    let unbalance = unbalance_torque_along(0.5 * n * model.params.unbalance, direction, mean, model.params.gravity);
     DriveTorque { inertia: 0.0, bearings, rub, unbalance }
 }
 
@@ -186,8 +193,9 @@ pub(super) struct SpinImpulse {
 impl SpinImpulse {
     /// Starts the sum at the state a step starts from (after any speed jump).
     pub(super) fn new<const N: usize, const H: usize>(model: &Model<H>, state: &State<N>) -> Self {
+        let (sin, cos) = libm::sincos(state.rotor_angle);
         Self {
-            start: torque_terms(model, &state.kinematics, state.speed, state.rotor_angle, state.multiplier),
+            start: torque_terms(model, &state.kinematics, state.speed, [cos, sin], state.multiplier),
             sum: DriveTorque::default(),
         }
     }
@@ -203,8 +211,8 @@ impl SpinImpulse {
         step: &InternalStep,
         lambda: f64,
     ) -> f64 {
-        let (h, speed, angle) = (step.h, step.speed, step.angle);
-        let end = torque_terms(model, k, speed, angle, lambda);
+        let (h, speed, direction) = (step.h, step.speed, step.direction);
+        let end = torque_terms(model, k, speed, direction, lambda);
         let before: [[f64; 2]; 4] = model.disc_nodes.map(|i| [k.velocity[i], k.velocity[i + 1]]);
         let rub_velocity = [k.velocity[RUB_NODE], k.velocity[RUB_NODE + 1]];
         let contact_force = model.close_contact(k, h, speed, lambda);
@@ -228,11 +236,11 @@ impl SpinImpulse {
             // An impact: the unbalances' share of it, and the terms at the
             // velocities the next step starts from.
             let half = 0.5 * model.params.unbalance;
-            let (s, c) = libm::sincos(angle);
+            let [c, s] = direction;
             for (b, a) in before.iter().zip(after.iter()) {
                 sum.unbalance += half * (c * (a[1] - b[1]) - s * (a[0] - b[0]));
             }
-            torque_terms(model, k, speed, angle, lambda)
+            torque_terms(model, k, speed, direction, lambda)
         };
         contact_force
     }

@@ -39,7 +39,7 @@ impl<const N: usize, const H: usize> Engine<N, H> for Reference<N, H> {
         step: &InternalStep,
         lambda: &mut f64,
     ) -> Result<StepStats, NewmarkError> {
-        let InternalStep { h, speed, accel, angle } = *step;
+        let InternalStep { h, speed, accel, angle, .. } = *step;
         if !matches!(&self.operator, Some(op) if op.is_for(h, speed, accel)) {
             self.operator = Some(StepOperator::new(&self.dynamics, model.scheme, h, speed, accel)?);
         }

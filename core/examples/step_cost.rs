@@ -1,0 +1,74 @@
+//! Instructions per internal step, counted by valgrind's callgrind
+//! (deterministic, unlike timings on a shared machine): the case's settled
+//! start is built outside the counted function, `measured` steps it.
+//!
+//! ```sh
+//! cargo build --release -p rotorbed-core --example step_cost
+//! valgrind --tool=callgrind --toggle-collect='*measured*' --callgrind-out-file=/tmp/cg.out \
+//!     target/release/examples/step_cost steady 2000
+//! callgrind_annotate /tmp/cg.out | head      # total / 2000 = instructions a step
+//! ```
+//!
+//! Cases (those of `benches/step.rs` and `embedded/`): `steady` (8000 rpm,
+//! after 2 s), `rubbing` (3000 rpm, after 1 s), `ramp` (from the settled
+//! 8000 rpm, 1e-3 rad/s more every step), `runup` (the README job from rest:
+//! 0 → 10000 rpm in 10 s, steps of 1/3200 s; the argument is ignored).
+
+use rotorbed_core::params::RPM;
+use rotorbed_core::{Parameters, Simulator};
+
+fn settled(rpm: f64, settle: f64) -> Simulator {
+    let mut p = Parameters::default();
+    p.initial_speed = rpm * RPM;
+    let mut sim = Simulator::new(p).expect("default parameters build");
+    sim.step(settle, rpm * RPM).expect("settling run");
+    sim
+}
+
+/// `steps` internal steps of `h` at the speed `speed(k)`.
+#[inline(never)]
+fn measured(sim: &mut Simulator, steps: u64, h: f64, speed: &dyn Fn(u64) -> f64) {
+    for k in 1..=steps {
+        sim.step(h, speed(k)).expect("step");
+    }
+}
+
+/// The README job: its steps of 1/3200 s, outputs read after each.
+#[inline(never)]
+fn measured_runup(sim: &mut Simulator) -> f64 {
+    let (duration, top, rate) = (10.0, 10000.0 * RPM, 3200.0);
+    let mut sum = 0.0;
+    for k in 1..=(duration * rate) as usize {
+        sim.step(1.0 / rate, top * (k as f64 / rate) / duration).expect("step");
+        sum += sim.outputs().disk2_x;
+    }
+    sum
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let case = args.get(1).map(String::as_str).unwrap_or("steady");
+    let steps: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(2000);
+    let h = Parameters::default().solver.time_step;
+    let (mut sim, ramp) = match case {
+        "steady" => (settled(8000.0, 2.0), false),
+        "rubbing" => (settled(3000.0, 1.0), false),
+        "ramp" => (settled(8000.0, 2.0), true),
+        "runup" => {
+            let mut sim = Simulator::new(Parameters::default()).expect("default parameters build");
+            let sum = measured_runup(&mut sim);
+            println!("runup: {} internal steps, checksum {sum:e}", sim.state().time / h);
+            return;
+        }
+        other => panic!("unknown case {other}: steady, rubbing, ramp, runup"),
+    };
+    let w0 = sim.state().speed;
+    let speed = move |k: u64| if ramp { w0 + 1e-3 * k as f64 } else { w0 };
+    measured(&mut sim, steps, h, &speed);
+    let s = sim.state();
+    println!(
+        "{case}: {steps} steps, disc-2 node x {:e}, stats {:?}",
+        s.kinematics.displacement[4],
+        sim.last_step_stats()
+    );
+}
