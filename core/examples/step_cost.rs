@@ -15,6 +15,7 @@
 //! 0 → 10000 rpm in 10 s, steps of 1/3200 s; the argument is ignored).
 
 use rotorbed_core::params::RPM;
+use rotorbed_core::stepper::StepStats;
 use rotorbed_core::{Parameters, Simulator};
 
 fn settled(rpm: f64, settle: f64) -> Simulator {
@@ -25,12 +26,15 @@ fn settled(rpm: f64, settle: f64) -> Simulator {
     sim
 }
 
-/// `steps` internal steps of `h` at the speed `speed(k)`.
+/// `steps` internal steps of `h` at the speed `speed(k)`; their counters.
 #[inline(never)]
-fn measured(sim: &mut Simulator, steps: u64, h: f64, speed: &dyn Fn(u64) -> f64) {
+fn measured(sim: &mut Simulator, steps: u64, h: f64, speed: &dyn Fn(u64) -> f64) -> StepStats {
+    let mut stats = StepStats::default();
     for k in 1..=steps {
         sim.step(h, speed(k)).expect("step");
+        stats.accumulate(sim.last_step_stats());
     }
+    stats
 }
 
 /// The README job: its steps of 1/3200 s, outputs read after each.
@@ -64,11 +68,14 @@ fn main() {
     };
     let w0 = sim.state().speed;
     let speed = move |k: u64| if ramp { w0 + 1e-3 * k as f64 } else { w0 };
-    measured(&mut sim, steps, h, &speed);
-    let s = sim.state();
+    let stats = measured(&mut sim, steps, h, &speed);
+    let per = |n: u32| n as f64 / steps as f64;
     println!(
-        "{case}: {steps} steps, disc-2 node x {:e}, stats {:?}",
-        s.kinematics.displacement[4],
-        sim.last_step_stats()
+        "{case}: {steps} steps, node 19 x {:e} m at the end; a step: {:.3} Newton iterations, {:.3} Jacobians, \
+         {:.3} multiplier passes",
+        sim.state().kinematics.displacement[4],
+        per(stats.newton_iterations),
+        per(stats.jacobians),
+        per(stats.multiplier_passes)
     );
 }

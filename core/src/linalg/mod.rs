@@ -67,12 +67,19 @@ impl<const N: usize> Lu<N> {
             for i in k + 1..N {
                 a[k][i] *= r;
             }
-            let l = a[k];
+            // The multipliers of column k, zero at and above the pivot, so
+            // that the update runs over whole columns (a loop of fixed
+            // length the compiler unrolls and vectorises): above the pivot it
+            // subtracts 0 · a_kj, which leaves every entry as it was (but a
+            // −0 that may turn +0: the same factorisation to the sign of a
+            // zero entry).
+            let mut l = a[k];
+            l[..=k].fill(0.0);
             for col in a[k + 1..].iter_mut() {
                 let akj = col[k];
                 if akj != 0.0 {
-                    for i in k + 1..N {
-                        col[i] -= l[i] * akj;
+                    for (c, li) in col.iter_mut().zip(&l) {
+                        *c -= li * akj;
                     }
                 }
             }

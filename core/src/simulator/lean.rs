@@ -312,7 +312,7 @@ impl<const N: usize, const H: usize> Engine<N, H> for Lean<H> {
         for c in 0..2 {
             update(k, q + c, (bp[c] + force[q + c]) / op.pedestal[c]);
         }
-        if !k.displacement.iter().chain(k.velocity.iter()).all(|v| v.is_finite()) {
+        if !k.displacement.as_slice().iter().chain(k.velocity.as_slice()).all(|v| v.is_finite()) {
             return Err(NewmarkError::NotFinite);
         }
         Ok(stats)

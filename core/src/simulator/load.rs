@@ -98,7 +98,9 @@ impl RotorLoad {
 
     /// [`RotorLoad::tangent`] into `t`.
     fn tangent_into(laws: &Laws, part: impl Fn(&ForceTangent) -> [[f64; 2]; 2], support: bool, t: &mut NlMatrix) {
-        t.fill(0.0);
+        // (Through the storage: nalgebra's element iterator behind `fill`
+        // costs ten instructions an entry.)
+        t.data.0 = [[0.0; N_NONLINEAR]; N_NONLINEAR];
         let mut add = |m: [[f64; 2]; 2], i: usize, j: usize, sign: f64| {
             for a in 0..2 {
                 for b in 0..2 {

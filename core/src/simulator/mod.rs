@@ -100,7 +100,7 @@ impl Simulator<N_DOF> {
             model: Model::SHELL,
             engine: Lean::NEW,
             state: State::at_rest(0.0),
-            last_stats: StepStats { steps: 0, newton_iterations: 0, multiplier_passes: 0 },
+            last_stats: StepStats { steps: 0, newton_iterations: 0, multiplier_passes: 0, jacobians: 0 },
         };
         let sim = slot.insert(SHELL);
         if let Err(e) = sim.rebuild(params) {

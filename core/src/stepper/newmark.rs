@@ -188,6 +188,8 @@ pub struct StepStats {
     /// Augmented-Lagrange passes (1 when the first solve already met the
     /// tolerance or no contact is active).
     pub multiplier_passes: u32,
+    /// Newton Jacobians formed and factorised, summed over passes.
+    pub jacobians: u32,
 }
 
 impl StepStats {
@@ -196,6 +198,7 @@ impl StepStats {
         self.steps += other.steps;
         self.newton_iterations += other.newton_iterations;
         self.multiplier_passes += other.multiplier_passes;
+        self.jacobians += other.jacobians;
     }
 }
 
@@ -327,6 +330,7 @@ impl Newmark {
         let (mut f, mut residual) = eval(q);
         for _ in 0..NEWTON_MAX_ITERATIONS {
             stats.newton_iterations += 1;
+            stats.jacobians += 1;
             let jacobian = SMatrix::<f64, NL, NL>::identity() - s * (f.d_position + f.d_velocity * a1);
             let delta = Lu::new(jacobian).ok_or(NewmarkError::NewtonDiverged)?.solve(&residual);
             if !delta.iter().all(|v| v.is_finite()) {

@@ -145,7 +145,9 @@ impl<const NL: usize> Condensed<'_, NL> {
         lambda: f64,
         at: usize,
         work: &mut Work<NL>,
+        stats: &mut StepStats,
     ) -> Result<(), NewmarkError> {
+        stats.jacobians += 1;
         let x = &mut work.points[at];
         x.f = load.step_tangent(&x.q, &self.velocity_of(&x.q), self.speed, lambda, self.a1, &mut work.tangent);
         self.residual_into(x);
@@ -183,17 +185,22 @@ impl<const NL: usize> Condensed<'_, NL> {
         stats: &mut StepStats,
         work: &mut Work<NL>,
     ) -> Result<SVector<f64, NL>, NewmarkError> {
-        let finite =
-            |d: &SVector<f64, NL>| if d.iter().all(|v| v.is_finite()) { Ok(()) } else { Err(NewmarkError::NotFinite) };
+        let finite = |d: &SVector<f64, NL>| {
+            if d.as_slice().iter().all(|v| v.is_finite()) {
+                Ok(())
+            } else {
+                Err(NewmarkError::NotFinite)
+            }
+        };
         let (mut at, mut trial) = (0, 1);
         work.points[at].q = *q;
-        self.linearise_at(load, lambda, at, work)?;
+        self.linearise_at(load, lambda, at, work, stats)?;
         for _ in 0..NEWTON_MAX_ITERATIONS {
             stats.newton_iterations += 1;
             let mut delta = work.points[at].g;
             work.jacobian.solve_in_place(&mut delta);
             finite(&delta)?;
-            if delta.amax() <= NEWTON_TOLERANCE {
+            if delta.as_slice().iter().all(|d| libm::fabs(*d) <= NEWTON_TOLERANCE) {
                 // f(q − δ) to first order; q then consistent with it.
                 let force = work.points[at].f - work.tangent * delta;
                 *q = self.linear + self.compliance * force;
@@ -211,12 +218,12 @@ impl<const NL: usize> Condensed<'_, NL> {
                 // Converging, but the tangent has changed (a kink crossed):
                 // a fresh Jacobian where the iteration has got to.
                 (at, trial) = (trial, at);
-                self.linearise_at(load, lambda, at, work)?;
+                self.linearise_at(load, lambda, at, work, stats)?;
                 continue;
             }
             // Diverging: a full Newton step from q, with a line search on
             // |g| (contact laws have kinks where a full step can cycle).
-            self.linearise_at(load, lambda, at, work)?;
+            self.linearise_at(load, lambda, at, work, stats)?;
             let mut delta = work.points[at].g;
             work.jacobian.solve_in_place(&mut delta);
             finite(&delta)?;
@@ -228,7 +235,7 @@ impl<const NL: usize> Condensed<'_, NL> {
                 self.point(load, start - delta * step, lambda, &mut work.points[trial]);
             }
             (at, trial) = (trial, at);
-            self.linearise_at(load, lambda, at, work)?;
+            self.linearise_at(load, lambda, at, work, stats)?;
         }
         Err(NewmarkError::NewtonDiverged)
     }
