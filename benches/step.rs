@@ -22,15 +22,7 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use rotorbed::full::{self, FullSimulator};
 use rotorbed_core::params::RPM;
-use rotorbed_core::{Parameters, Reference, Simulator};
-
-fn settled(rpm: f64, settle: f64) -> Simulator {
-    let mut p = Parameters::default();
-    p.initial_speed = rpm * RPM;
-    let mut sim = Simulator::new(p).expect("default parameters build");
-    sim.step(settle, rpm * RPM).expect("settling run");
-    sim
-}
+use rotorbed_core::{cases, Parameters, Reference, Simulator};
 
 /// The speed of step `k` of a benchmark from `start`: constant, or (`ramp`)
 /// a triangle wave of 1e-3 rad/s a step between `start` and `start + 100 rpm`.
@@ -67,9 +59,10 @@ fn both(c: &mut Criterion, name: &str, start: &Simulator, ramp: bool) {
 }
 
 fn bench_step(c: &mut Criterion) {
-    both(c, "8000rpm_steady", &settled(8000.0, 2.0), false);
-    both(c, "3000rpm_rubbing", &settled(3000.0, 1.0), false);
-    both(c, "ramp", &settled(8000.0, 2.0), true);
+    let steady = cases::steady_8000().expect("the settled 8000 rpm motion");
+    both(c, "8000rpm_steady", &steady, false);
+    both(c, "3000rpm_rubbing", &cases::rubbing_3000().expect("the settled 3000 rpm motion"), false);
+    both(c, "ramp", &steady, true);
 }
 
 /// The README's main job, core only: `rotorbed runup` (what `scripts/run` runs) without its CSV and analyses.

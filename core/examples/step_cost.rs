@@ -9,22 +9,14 @@
 //! callgrind_annotate /tmp/cg.out | head      # total / 2000 = instructions a step
 //! ```
 //!
-//! Cases (those of `benches/step.rs` and `embedded/`): `steady` (8000 rpm,
-//! after 2 s), `rubbing` (3000 rpm, after 1 s), `ramp` (from the settled
+//! Cases (those of `benches/step.rs` and `embedded/`, from `rotorbed_core::cases`):
+//! `steady` (8000 rpm, settled clear of the casing), `rubbing` (3000 rpm, after 1 s), `ramp` (from the settled
 //! 8000 rpm, 1e-3 rad/s more every step), `runup` (the README job from rest:
 //! 0 → 10000 rpm in 10 s, steps of 1/3200 s; the argument is ignored).
 
 use rotorbed_core::params::RPM;
 use rotorbed_core::stepper::StepStats;
-use rotorbed_core::{Parameters, Simulator};
-
-fn settled(rpm: f64, settle: f64) -> Simulator {
-    let mut p = Parameters::default();
-    p.initial_speed = rpm * RPM;
-    let mut sim = Simulator::new(p).expect("default parameters build");
-    sim.step(settle, rpm * RPM).expect("settling run");
-    sim
-}
+use rotorbed_core::{cases, Parameters, Simulator};
 
 /// `steps` internal steps of `h` at the speed `speed(k)`; their counters.
 #[inline(never)]
@@ -55,9 +47,9 @@ fn main() {
     let steps: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(2000);
     let h = Parameters::default().solver.time_step;
     let (mut sim, ramp) = match case {
-        "steady" => (settled(8000.0, 2.0), false),
-        "rubbing" => (settled(3000.0, 1.0), false),
-        "ramp" => (settled(8000.0, 2.0), true),
+        "steady" => (cases::steady_8000().expect("the settled 8000 rpm motion"), false),
+        "rubbing" => (cases::rubbing_3000().expect("the settled 3000 rpm motion"), false),
+        "ramp" => (cases::steady_8000().expect("the settled 8000 rpm motion"), true),
         "runup" => {
             let mut sim = Simulator::new(Parameters::default()).expect("default parameters build");
             let sum = measured_runup(&mut sim);

@@ -28,10 +28,12 @@
 //! * [`reduced`]: the committed Craig-Bampton reduction of the full model.
 //! * [`params`], [`simulator`], [`state`]: the public API; the
 //!   simulator's own step is in `simulator::lean` (docs/performance.md).
+//! * [`cases`]: the settled motions the cost measurements start from.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 
 pub mod assembly;
+pub mod cases;
 pub mod elements;
 pub mod forces;
 pub mod geometry;

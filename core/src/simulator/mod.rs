@@ -96,12 +96,7 @@ impl Simulator<N_DOF> {
     /// microcontroller's RAM would feel (the value returned by `new` is
     /// moved through its callers' frames).
     pub fn new_in(slot: &mut Option<Self>, params: Parameters) -> Result<&mut Self, BuildError> {
-        const SHELL: Simulator = Simulator {
-            model: Model::SHELL,
-            engine: Lean::NEW,
-            state: State::at_rest(0.0),
-            last_stats: StepStats { steps: 0, newton_iterations: 0, multiplier_passes: 0, jacobians: 0 },
-        };
+        const SHELL: Simulator = Simulator::shell(RotorModel::reduced());
         let sim = slot.insert(SHELL);
         if let Err(e) = sim.rebuild(params) {
             *slot = None;
@@ -116,8 +111,20 @@ impl<const N: usize, const H: usize> Simulator<N, H> {
     /// a table in flash) and places the rotor at rest in its static
     /// equilibrium at `params.initial_speed`.
     pub fn with_model(params: Parameters, model: &'static RotorModel<H>) -> Result<Self, BuildError> {
-        let (model, state) = built(params, model)?;
-        Ok(Self { model, engine: Lean::NEW, state, last_stats: StepStats::default() })
+        let mut sim = Self::shell(model);
+        sim.rebuild(params)?;
+        Ok(sim)
+    }
+
+    /// Storage for a simulator of `model`, all zeros: what
+    /// [`Simulator::rebuild`] fills in place.
+    const fn shell(model: &'static RotorModel<H>) -> Self {
+        Self {
+            model: Model::shell(model),
+            engine: Lean::NEW,
+            state: State::at_rest(0.0),
+            last_stats: StepStats { steps: 0, newton_iterations: 0, multiplier_passes: 0, jacobians: 0 },
+        }
     }
 
     /// Rebuilds this simulator in place for `params` (the same model), as
@@ -125,7 +132,13 @@ impl<const N: usize, const H: usize> Simulator<N, H> {
     /// was. A simulator kept in one place (a microcontroller's RAM) is
     /// rebuilt without moving it.
     pub fn rebuild(&mut self, params: Parameters) -> Result<(), BuildError> {
-        let (model, state) = built(params, self.model.rotor)?;
+        const { assert!(N == 2 * H + 2, "a model of H pairs has 2H + 2 coordinates") };
+        params.validate()?;
+        // Built aside and moved in once whole: on error `self` is untouched.
+        let mut model = Model::healthy(params, self.model.rotor)?;
+        let mut state = model.place_at_rest()?;
+        state.drive_torque = SpinImpulse::new(&model, &state).at_start();
+        start_is_finite(&state, params.initial_speed)?;
         self.model = model;
         self.state = state;
         self.engine.reset();
@@ -224,25 +237,15 @@ impl<const N: usize, const H: usize> Simulator<N, H> {
     }
 }
 
-/// The model of `params` (checked) on `rotor` and the rotor at rest in its
-/// static equilibrium, with the drive torque that holds it there; or the
-/// error of a start that is not finite (extreme parameters can leave the
-/// accelerations, and with them the torque, infinite or NaN).
-fn built<const N: usize, const H: usize>(
-    params: Parameters,
-    rotor: &'static RotorModel<H>,
-) -> Result<(Model<H>, State<N>), BuildError> {
-    const { assert!(N == 2 * H + 2, "a model of H pairs has 2H + 2 coordinates") };
-    params.validate()?;
-    let mut model = Model::healthy(params, rotor)?;
-    let mut state = model.place_at_rest()?;
-    state.drive_torque = SpinImpulse::new(&model, &state).at_start();
+/// The error of a start that is not finite: extreme parameters can leave
+/// the accelerations, and with them the drive torque, infinite or NaN.
+fn start_is_finite<const N: usize>(state: &State<N>, speed: f64) -> Result<(), BuildError> {
     let k = &state.kinematics;
     let finite = |v: &nalgebra::SVector<f64, N>| v.iter().all(|x| x.is_finite());
     if finite(&k.displacement) && finite(&k.velocity) && finite(&k.acceleration) && state.drive_torque.is_finite() {
-        Ok((model, state))
+        Ok(())
     } else {
-        Err(BuildError::NotFinite(params.initial_speed))
+        Err(BuildError::NotFinite(speed))
     }
 }
 

@@ -108,34 +108,38 @@ static REDUCED: RotorModel<N_PAIRS> = RotorModel {
 
 impl RotorModel<N_PAIRS> {
     /// The committed Craig-Bampton reduction (a `'static` table).
-    pub fn reduced() -> &'static Self {
+    pub const fn reduced() -> &'static Self {
         &REDUCED
     }
 }
 
-impl Model<N_PAIRS> {
-    /// A placeholder of the reduced model, all zeros but the parameters:
+impl<const H: usize> Model<H> {
+    /// A placeholder model of `rotor`, all zeros but the parameters:
     /// storage that [`super::Simulator::rebuild`] fills in place.
-    pub(super) const SHELL: Self = Self {
-        params: Parameters::DEFAULT,
-        rotor: &REDUCED,
-        rayleigh: [0.0; 2],
-        pedestal: Pedestal { mass: 0.0, damping: 0.0, stiffness: [0.0; 2] },
-        disc_nodes: [0; 4],
-        load: RotorLoad {
-            bearing: ShortBearing { length: 0.0, diameter: 0.0, clearance: 0.0, viscosity: 0.0, wall_stiffness: 0.0 },
-            rub: None,
-            rub_tolerance: 0.0,
-            casing_centre: [0.0; 2],
-            support: Looseness { foundation_stiffness: 0.0, bolt_stiffness: 0.0, gap: 0.0 },
-        },
-        scheme: Newmark::AVERAGE_ACCELERATION,
-        impact: ImpactConstants {
-            mobility: [[0.0; N_PAIRS]; NL_PAIRS],
-            damping: [0.0; N_PAIRS],
-            gyroscopic: [0.0; N_PAIRS],
-        },
-    };
+    pub(super) const fn shell(rotor: &'static RotorModel<H>) -> Self {
+        Self {
+            params: Parameters::DEFAULT,
+            rotor,
+            rayleigh: [0.0; 2],
+            pedestal: Pedestal { mass: 0.0, damping: 0.0, stiffness: [0.0; 2] },
+            disc_nodes: [0; 4],
+            load: RotorLoad {
+                bearing: ShortBearing {
+                    length: 0.0,
+                    diameter: 0.0,
+                    clearance: 0.0,
+                    viscosity: 0.0,
+                    wall_stiffness: 0.0,
+                },
+                rub: None,
+                rub_tolerance: 0.0,
+                casing_centre: [0.0; 2],
+                support: Looseness { foundation_stiffness: 0.0, bolt_stiffness: 0.0, gap: 0.0 },
+            },
+            scheme: Newmark::AVERAGE_ACCELERATION,
+            impact: ImpactConstants { mobility: [[0.0; H]; NL_PAIRS], damping: [0.0; H], gyroscopic: [0.0; H] },
+        }
+    }
 }
 
 /// The pedestal (node 26) with its linear supports.
