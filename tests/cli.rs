@@ -369,3 +369,18 @@ fn reverse_rotation_is_allowed() {
     assert_png(&dir.join("disk2_poincare.png"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `rotorbed validate` as a user runs it: exit status 0 with either casing,
+/// and the summary line counts every target met (the targets themselves are
+/// asserted one by one in tests/validate.rs).
+#[test]
+fn validate_exits_zero_with_either_casing() {
+    for casing in [&["validate"][..], &["validate", "--casing", "rigid"][..]] {
+        let out = rotorbed(casing);
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{casing:?}: {}\n{stdout}", String::from_utf8_lossy(&out.stderr));
+        let summary = stdout.lines().last().unwrap_or_default();
+        assert!(summary.starts_with("44 checks, 0 missed"), "{casing:?}: {summary}");
+        assert_eq!(stdout.lines().filter(|l| l.ends_with("  pass")).count(), 44, "{casing:?}\n{stdout}");
+    }
+}

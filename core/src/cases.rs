@@ -5,7 +5,7 @@
 //! * [`steady_8000`]: 8000 rpm, clear of the casing. The start-up from the
 //!   static equilibrium at 8000 rpm passes through seconds of chaotic
 //!   intermittent rubbing whose end depends on the last bits of the start
-//!   (it ended after 1.5 s on one build, after 2.75 s on another whose
+//!   (it ended after about 1.2 s on one build, after about 2.4 s on another whose
 //!   static solver converged along another path), so a fixed settling time
 //!   can land inside it: the motion is settled for at least 2 s and then
 //!   until half a second has passed clear of the casing.
