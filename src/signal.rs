@@ -86,10 +86,82 @@ pub fn order_amplitude(spectrum: &Spectrum, freq_hz: f64, half_width_bins: usize
     (lo..=hi).map(|k| spectrum.amplitudes[k]).fold(0.0, f64::max)
 }
 
-/// The ½X, 1X and 2X peak amplitudes of `spectrum` at `speed_rpm`.
-pub fn order_peaks(spectrum: &Spectrum, speed_rpm: f64) -> [f64; 3] {
+/// The largest amplitude of a component within `half_width_bins` bins of
+/// `freq_hz` in `samples` taken at `sample_rate_hz` (a bin: the record's
+/// resolution `fₛ/n`). The record is windowed as by [`amplitude_spectrum`]
+/// (mean removed, periodic Hann window, scaled by its coherent gain), and
+/// its Fourier sum `A(ν) = 2 |Σ wₖ xₖ e^{−2πiνk/fₛ}| / Σ wₖ` is maximised
+/// over the frequencies `ν` in that range, not only over the spectrum's
+/// bins: on an eighth-of-a-bin grid, then by golden-section search to
+/// 1e-6 bin. A sinusoid `A sin(2π f t)` in the range reads `A` whatever the
+/// record's length, where the nearest bin reads up to 15 % low (a record of
+/// 2 s at 8000 rpm holds 266⅔ revolutions: 1X falls a third of a bin off,
+/// and its bin reads 7 % low). Components further off leak in through the
+/// window's side lobes, below 3e-4 of their amplitude ten bins away. 0 if
+/// the range holds no frequency between 0 and the Nyquist frequency, or
+/// there are fewer than two samples.
+pub fn tone_amplitude(samples: &[f64], sample_rate_hz: f64, freq_hz: f64, half_width_bins: f64) -> f64 {
+    let n = samples.len();
+    let bin = sample_rate_hz / n as f64;
+    let nyquist = 0.5 * sample_rate_hz;
+    let lo = (freq_hz.abs() - half_width_bins * bin).max(0.0);
+    let hi = (freq_hz.abs() + half_width_bins * bin).min(nyquist);
+    if n < 2 || !(lo < hi) || !bin.is_finite() {
+        return 0.0;
+    }
+    let mean = samples.iter().sum::<f64>() / n as f64;
+    let mut gain = 0.0;
+    let windowed: Vec<f64> = samples
+        .iter()
+        .enumerate()
+        .map(|(k, &x)| {
+            let w = 0.5 - 0.5 * (TAU * k as f64 / n as f64).cos();
+            gain += w;
+            w * (x - mean)
+        })
+        .collect();
+    let amplitude = |nu: f64| {
+        // e^{−iθk} by rotation, renormalised every 256 samples.
+        let turn = Complex::from_polar(1.0, -TAU * nu / sample_rate_hz);
+        let (mut phasor, mut sum) = (Complex::new(1.0, 0.0), Complex::new(0.0, 0.0));
+        for (k, &v) in windowed.iter().enumerate() {
+            sum += phasor * v;
+            phasor *= turn;
+            if k % 256 == 255 {
+                phasor = Complex::from_polar(1.0, -TAU * nu * (k + 1) as f64 / sample_rate_hz);
+            }
+        }
+        2.0 * sum.norm() / gain
+    };
+    let cells = ((hi - lo) / bin * 8.0).ceil().max(1.0) as usize;
+    let grid: Vec<f64> = (0..=cells).map(|i| lo + (hi - lo) * i as f64 / cells as f64).collect();
+    let values: Vec<f64> = grid.iter().map(|&nu| amplitude(nu)).collect();
+    let best = (0..values.len()).fold(0, |b, i| if values[i] > values[b] { i } else { b });
+    // Golden section between the best grid point's neighbours.
+    let (mut a, mut b) = (grid[best.saturating_sub(1)], grid[(best + 1).min(cells)]);
+    let r = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
+    let (mut fc, mut fd) = (amplitude(c), amplitude(d));
+    while b - a > 1e-6 * bin {
+        if fc > fd {
+            (b, d, fd) = (d, c, fc);
+            c = b - r * (b - a);
+            fc = amplitude(c);
+        } else {
+            (a, c, fc) = (c, d, fd);
+            d = a + r * (b - a);
+            fd = amplitude(d);
+        }
+    }
+    values[best].max(fc).max(fd)
+}
+
+/// The ½X, 1X and 2X amplitudes of `samples` (taken at `sample_rate_hz`,
+/// constant speed `speed_rpm`): [`tone_amplitude`] within
+/// [`ORDER_HALF_WIDTH_BINS`] of each order.
+pub fn order_peaks(samples: &[f64], sample_rate_hz: f64, speed_rpm: f64) -> [f64; 3] {
     let f1 = speed_rpm.abs() / 60.0;
-    [0.5, 1.0, 2.0].map(|k| order_amplitude(spectrum, k * f1, ORDER_HALF_WIDTH_BINS))
+    [0.5, 1.0, 2.0].map(|k| tone_amplitude(samples, sample_rate_hz, k * f1, ORDER_HALF_WIDTH_BINS as f64))
 }
 
 /// Where the wrapped rotor angle passes through 0 (mod 2π): for each
@@ -377,12 +449,41 @@ mod tests {
         let fs = 3200.0;
         // 4500 rpm = 75 Hz; a record of 2 s puts ½X on a bin.
         let x = sine(6400, fs, &[(3e-6, 37.5, 0.0), (2e-5, 75.0, 0.5), (5e-6, 150.0, 1.0)]);
-        let s = amplitude_spectrum(&x, fs);
-        let [h, one, two] = order_peaks(&s, 4500.0);
+        let [h, one, two] = order_peaks(&x, fs, 4500.0);
         assert!((h - 3e-6).abs() < 1e-12 && (one - 2e-5).abs() < 1e-12 && (two - 5e-6).abs() < 1e-12);
         // Negative speed: the same orders.
-        assert_eq!(order_peaks(&s, -4500.0), [h, one, two]);
-        assert_eq!(order_amplitude(&s, 5000.0, 1), 0.0);
+        assert_eq!(order_peaks(&x, fs, -4500.0), [h, one, two]);
+        // Beyond the Nyquist frequency: nothing.
+        assert_eq!(tone_amplitude(&x, fs, 5000.0, 1.0), 0.0);
+    }
+
+    #[test]
+    fn order_peaks_off_the_bins_read_the_amplitudes_exactly() {
+        // 8000 rpm over 2 s: 266⅔ revolutions, 1X a third of a bin off, ½X
+        // and 2X two thirds; the spectrum's nearest bins read low.
+        let (fs, f1) = (3200.0, 8000.0 / 60.0);
+        let parts = [(4e-6, 0.5 * f1, 0.2), (1.1e-4, f1, 1.3), (9e-6, 2.0 * f1, -0.4)];
+        let x: Vec<f64> = sine(6400, fs, &parts).iter().map(|v| v + 2e-5).collect();
+        let peaks = order_peaks(&x, fs, 8000.0);
+        for (p, &(a, _, _)) in peaks.iter().zip(&parts) {
+            assert!((p - a).abs() < 1e-4 * a, "{p} against {a}");
+        }
+        let bins = order_amplitude(&amplitude_spectrum(&x, fs), f1, 1);
+        assert!(bins < 0.95 * 1.1e-4, "the nearest bin reads {bins}: the case is off the bins");
+    }
+
+    #[test]
+    fn a_tone_near_an_order_is_read_within_the_range_and_not_beyond_it() {
+        // A whirl 0.6 bin above 0.5X reads its amplitude; 4 bins above, it is
+        // not taken for the order (the window's skirt there is below 1 %).
+        let (fs, n, f1) = (3200.0, 6400, 8000.0 / 60.0);
+        let bin = fs / n as f64;
+        for (offset, low, high) in [(0.6, 0.9999, 1.0001), (4.0, 0.0, 0.01)] {
+            let x = sine(n, fs, &[(3e-6, 0.5 * f1 + offset * bin, 0.7), (1e-4, f1, 0.0)]);
+            let [half, one, _] = order_peaks(&x, fs, 8000.0);
+            assert!(half > low * 3e-6 && half < high * 3e-6, "offset {offset} bin: {half}");
+            assert!((one - 1e-4).abs() < 1e-4 * 1e-4, "{one}");
+        }
     }
 
     /// The angle of a rotor turning at `f` Hz from `phi0`, wrapped.

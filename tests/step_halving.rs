@@ -8,7 +8,7 @@
 //! period-1 motion is rounding noise, ~1e-13 m). `--nocapture` prints the
 //! table that docs/performance.md quotes.
 
-use rotorbed::signal::{amplitude_spectrum, order_peaks};
+use rotorbed::signal::order_peaks;
 use rotorbed_core::params::{Parameters, RPM};
 use rotorbed_core::{Simulator, State};
 
@@ -36,7 +36,7 @@ fn peaks(mut p: Parameters, rpm: f64, h: f64, start: Option<State>) -> [f64; 3] 
             sim.outputs().disk2_x
         })
         .collect();
-    order_peaks(&amplitude_spectrum(&x, SAMPLE_RATE), rpm)
+    order_peaks(&x, SAMPLE_RATE, rpm)
 }
 
 /// The largest change of the three peaks under halving `h`, relative to

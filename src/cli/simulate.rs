@@ -191,15 +191,13 @@ pub struct Summary {
 pub fn summarise(rec: &Record, loc: &Location) -> (Summary, Vec<(f64, f64)>) {
     let (x, y) = (rec.column(loc.x), rec.column(loc.y));
     let angle = rec.column(|o| o.rotor_angle);
-    let sx = amplitude_spectrum(&x, rec.sample_rate_hz);
-    let sy = amplitude_spectrum(&y, rec.sample_rate_hz);
     let pts = poincare(&angle, &x, &y);
     let size = orbit_size(&x, &y);
     let period = period_count(&pts, size, PERIOD_TOLERANCE);
     let s = Summary {
         motion: classify(&pts, size, RETURN_TOLERANCE, MAX_PERIOD),
-        peaks_x: order_peaks(&sx, rec.speed_rpm),
-        peaks_y: order_peaks(&sy, rec.speed_rpm),
+        peaks_x: order_peaks(&x, rec.sample_rate_hz, rec.speed_rpm),
+        peaks_y: order_peaks(&y, rec.sample_rate_hz, rec.speed_rpm),
         revolutions: pts.len(),
         period,
     };

@@ -11,8 +11,7 @@ use super::{load_parameters, AnySimulator, CliError, Faults, ModelKind};
 use crate::full::FullShaft;
 use crate::reduction::{Reduction, N_MODES};
 use crate::signal::{
-    amplitude_spectrum, classify, orbit_size, order_peaks, period_count, poincare, Motion, MAX_PERIOD,
-    PERIOD_TOLERANCE, RETURN_TOLERANCE,
+    classify, orbit_size, order_peaks, period_count, poincare, Motion, MAX_PERIOD, PERIOD_TOLERANCE, RETURN_TOLERANCE,
 };
 use crate::study::{self, LinearRotor};
 
@@ -163,11 +162,11 @@ pub fn record_from(sim: &mut AnySimulator, rpm: f64, settle: f64, length: f64) -
             c.push(v);
         }
     }
-    let one_x = |c: &[f64]| order_peaks(&amplitude_spectrum(c, SAMPLE_RATE), rpm)[1];
+    let one_x = |c: &[f64]| order_peaks(c, SAMPLE_RATE, rpm)[1];
     let points = poincare(&ch[4], &ch[0], &ch[1]);
     let size = orbit_size(&ch[0], &ch[1]);
     Ok(Record {
-        disc2_peaks: order_peaks(&amplitude_spectrum(&ch[0], SAMPLE_RATE), rpm),
+        disc2_peaks: order_peaks(&ch[0], SAMPLE_RATE, rpm),
         one_x: [one_x(&ch[0]), one_x(&ch[1]), one_x(&ch[2]), one_x(&ch[3])],
         period: period_count(&points, size, PERIOD_TOLERANCE),
         motion: classify(&points, size, RETURN_TOLERANCE, MAX_PERIOD),
