@@ -106,7 +106,7 @@ pub fn tone_amplitude(samples: &[f64], sample_rate_hz: f64, freq_hz: f64, half_w
     let nyquist = 0.5 * sample_rate_hz;
     let lo = (freq_hz.abs() - half_width_bins * bin).max(0.0);
     let hi = (freq_hz.abs() + half_width_bins * bin).min(nyquist);
-    if n < 2 || !(lo < hi) || !bin.is_finite() {
+    if n < 2 || !bin.is_finite() || !freq_hz.is_finite() || lo >= hi {
         return 0.0;
     }
     let mean = samples.iter().sum::<f64>() / n as f64;
@@ -453,8 +453,10 @@ mod tests {
         assert!((h - 3e-6).abs() < 1e-12 && (one - 2e-5).abs() < 1e-12 && (two - 5e-6).abs() < 1e-12);
         // Negative speed: the same orders.
         assert_eq!(order_peaks(&x, fs, -4500.0), [h, one, two]);
-        // Beyond the Nyquist frequency: nothing.
+        // Beyond the Nyquist frequency, or no frequency: nothing.
         assert_eq!(tone_amplitude(&x, fs, 5000.0, 1.0), 0.0);
+        assert_eq!(tone_amplitude(&x, fs, f64::NAN, 1.0), 0.0);
+        assert_eq!(tone_amplitude(&x[..1], fs, 75.0, 1.0), 0.0);
     }
 
     #[test]
