@@ -1,9 +1,10 @@
 //! The short soak (`rotorbed-fuzz soak` runs 10⁷ internal steps per casing;
-//! docs/reliability.md): 40000 internal steps (2 s) at 10000 rpm with both
-//! faults, both casing models, every output finite, and the energy bound
-//! `E(t) ≤ E(0) + W(t)` of `rotorbed_fuzz::soak`: an equality to 1e-9 of
-//! the work throughput for the compliant casing, and for the rigid one with
-//! the impacts taking energy out. Disc 2 must rub, or the casing work would
+//! docs/reliability.md): 40000 internal steps of the default 62.5 µs
+//! (2.5 s) at 10000 rpm with both faults, both casing models, every output
+//! finite, and the energy bound `E(t) ≤ E(0) + W(t)` of
+//! `rotorbed_fuzz::soak`: an equality to 1e-9 of the work throughput for
+//! the compliant casing, and for the rigid one with the impacts taking
+//! energy out. Disc 2 must rub, or the casing work would
 //! not be tested.
 use rotorbed_fuzz::soak::{run, Casing};
 
