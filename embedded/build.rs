@@ -9,13 +9,16 @@ use std::{env, fs, path::PathBuf};
 
 use rotorbed_core::{cases, Simulator};
 
+/// A measurement case of `rotorbed_core::cases`: the default rotor settled.
+type Case = fn() -> Option<Simulator>;
+
 fn main() {
     let out = PathBuf::from(env::var_os("OUT_DIR").unwrap());
     fs::copy("memory.x", out.join("memory.x")).unwrap();
     println!("cargo:rustc-link-search={}", out.display());
     println!("cargo:rerun-if-changed=memory.x");
     println!("cargo:rerun-if-changed=build.rs");
-    let settled: [(u32, fn() -> Option<Simulator>); 2] = [(3000, cases::rubbing_3000), (8000, cases::steady_8000)];
+    let settled: [(u32, Case); 2] = [(3000, cases::rubbing_3000), (8000, cases::steady_8000)];
     for (rpm, case) in settled {
         let sim = case().expect("the default rotor's settled motion");
         fs::write(out.join(format!("settled{rpm}.bin")), sim.state().to_bytes()).unwrap();
