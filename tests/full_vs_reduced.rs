@@ -76,9 +76,10 @@ fn faulted_steady_state_1x_agrees_at_3000_rpm() {
 /// `rotorbed validate` to start both models on one orbit): the journals,
 /// discs and pedestal are boundary coordinates of the reduction, so every
 /// displacement output is the same number; velocities and accelerations
-/// carry over too, so the two models then move together (after 5 ms, taken
-/// mid-rub at 3000 rpm, disc 2 within 0.1 % of the rub clearance of the
-/// reduced model, against an orbit of ~400 µm; measured 1.3 nm).
+/// carry over too, so the two models then move together (over 100 internal
+/// steps, 6.25 ms at the default step, taken mid-rub at 3000 rpm, disc 2
+/// within 0.1 % of the rub clearance of the reduced model, against an
+/// orbit of ~400 µm; measured 3.6 nm).
 #[test]
 fn a_lifted_state_starts_the_full_model_on_the_reduced_orbit() {
     big_stack(|| {
@@ -101,7 +102,7 @@ fn a_lifted_state_starts_the_full_model_on_the_reduced_orbit() {
             let (r, f) = (reduced.outputs(), full.outputs());
             worst = worst.max((r.disk2_x - f.disk2_x).hypot(r.disk2_y - f.disk2_y));
         }
-        println!("lifted: worst disc-2 difference over 5 ms {worst:.3e} m");
+        println!("lifted: worst disc-2 difference over 100 steps {worst:.3e} m");
         assert!(worst < 1e-3 * p.rub.clearance, "{worst} m");
     })
 }
