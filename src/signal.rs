@@ -86,74 +86,39 @@ pub fn order_amplitude(spectrum: &Spectrum, freq_hz: f64, half_width_bins: usize
     (lo..=hi).map(|k| spectrum.amplitudes[k]).fold(0.0, f64::max)
 }
 
-/// The largest amplitude of a component within `half_width_bins` bins of
-/// `freq_hz` in `samples` taken at `sample_rate_hz` (a bin: the record's
-/// resolution `fₛ/n`). The record is windowed as by [`amplitude_spectrum`]
-/// (mean removed, periodic Hann window, scaled by its coherent gain), and
-/// its Fourier sum `A(ν) = 2 |Σ wₖ xₖ e^{−2πiνk/fₛ}| / Σ wₖ` is maximised
-/// over the frequencies `ν` in that range, not only over the spectrum's
-/// bins: on an eighth-of-a-bin grid, then by golden-section search to
-/// 1e-6 bin. A sinusoid `A sin(2π f t)` in the range reads `A` whatever the
-/// record's length, where the nearest bin reads up to 15 % low (a record of
-/// 2 s at 8000 rpm holds 266⅔ revolutions: 1X falls a third of a bin off,
-/// and its bin reads 7 % low). Components further off leak in through the
-/// window's side lobes, below 3e-4 of their amplitude ten bins away. 0 if
-/// the range holds no frequency between 0 and the Nyquist frequency, or
-/// there are fewer than two samples.
-pub fn tone_amplitude(samples: &[f64], sample_rate_hz: f64, freq_hz: f64, half_width_bins: f64) -> f64 {
+/// The amplitude of the component at `freq_hz` in `samples` taken at
+/// `sample_rate_hz` (an order of the running speed): the larger of
+/// * the windowed Fourier sum at `freq_hz` itself, `A = 2 |Σ wₖ xₖ
+///   e^{−2πi f k/fₛ}| / Σ wₖ` (the mean removed, the periodic Hann window of
+///   [`amplitude_spectrum`]), which reads a sinusoid at `freq_hz` exactly
+///   whatever the record's length, where its nearest bin can read up to
+///   15 % low (a record of 2 s at 8000 rpm holds 266⅔ revolutions: 1X lies
+///   a third of a bin off, and its bin reads 7 % low); and
+/// * the largest bin of the spectrum within `half_width_bins` bins of it
+///   ([`order_amplitude`]), which catches a component close to the order
+///   but not on it (an oil whirl just below ½X).
+///
+/// Both are free of the window's side lobes of components that lie on
+/// bins (a record of whole revolutions puts every order on one): a search
+/// between the bins would not be, and would read a 1X four bins away as 1 %
+/// of itself at ½X. 0 if `freq_hz` is not between 0 and the Nyquist
+/// frequency or there are fewer than two samples.
+pub fn tone_amplitude(samples: &[f64], sample_rate_hz: f64, freq_hz: f64, half_width_bins: usize) -> f64 {
     let n = samples.len();
-    let bin = sample_rate_hz / n as f64;
-    let nyquist = 0.5 * sample_rate_hz;
-    let lo = (freq_hz.abs() - half_width_bins * bin).max(0.0);
-    let hi = (freq_hz.abs() + half_width_bins * bin).min(nyquist);
-    if n < 2 || !bin.is_finite() || !freq_hz.is_finite() || lo >= hi {
+    let f = freq_hz.abs();
+    if n < 2 || !(f > 0.0 && f < 0.5 * sample_rate_hz) {
         return 0.0;
     }
     let mean = samples.iter().sum::<f64>() / n as f64;
-    let mut gain = 0.0;
-    let windowed: Vec<f64> = samples
-        .iter()
-        .enumerate()
-        .map(|(k, &x)| {
-            let w = 0.5 - 0.5 * (TAU * k as f64 / n as f64).cos();
-            gain += w;
-            w * (x - mean)
-        })
-        .collect();
-    let amplitude = |nu: f64| {
-        // e^{−iθk} by rotation, renormalised every 256 samples.
-        let turn = Complex::from_polar(1.0, -TAU * nu / sample_rate_hz);
-        let (mut phasor, mut sum) = (Complex::new(1.0, 0.0), Complex::new(0.0, 0.0));
-        for (k, &v) in windowed.iter().enumerate() {
-            sum += phasor * v;
-            phasor *= turn;
-            if k % 256 == 255 {
-                phasor = Complex::from_polar(1.0, -TAU * nu * (k + 1) as f64 / sample_rate_hz);
-            }
-        }
-        2.0 * sum.norm() / gain
-    };
-    let cells = ((hi - lo) / bin * 8.0).ceil().max(1.0) as usize;
-    let grid: Vec<f64> = (0..=cells).map(|i| lo + (hi - lo) * i as f64 / cells as f64).collect();
-    let values: Vec<f64> = grid.iter().map(|&nu| amplitude(nu)).collect();
-    let best = (0..values.len()).fold(0, |b, i| if values[i] > values[b] { i } else { b });
-    // Golden section between the best grid point's neighbours.
-    let (mut a, mut b) = (grid[best.saturating_sub(1)], grid[(best + 1).min(cells)]);
-    let r = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
-    let (mut fc, mut fd) = (amplitude(c), amplitude(d));
-    while b - a > 1e-6 * bin {
-        if fc > fd {
-            (b, d, fd) = (d, c, fc);
-            c = b - r * (b - a);
-            fc = amplitude(c);
-        } else {
-            (a, c, fc) = (c, d, fd);
-            d = a + r * (b - a);
-            fd = amplitude(d);
-        }
+    let omega = TAU * f / sample_rate_hz;
+    let (mut sum, mut gain) = (Complex::new(0.0, 0.0), 0.0);
+    for (k, &x) in samples.iter().enumerate() {
+        let w = 0.5 - 0.5 * (TAU * k as f64 / n as f64).cos();
+        sum += Complex::from_polar(w * (x - mean), -omega * k as f64);
+        gain += w;
     }
-    values[best].max(fc).max(fd)
+    let exact = 2.0 * sum.norm() / gain;
+    exact.max(order_amplitude(&amplitude_spectrum(samples, sample_rate_hz), f, half_width_bins))
 }
 
 /// The ½X, 1X and 2X amplitudes of `samples` (taken at `sample_rate_hz`,
@@ -161,7 +126,7 @@ pub fn tone_amplitude(samples: &[f64], sample_rate_hz: f64, freq_hz: f64, half_w
 /// [`ORDER_HALF_WIDTH_BINS`] of each order.
 pub fn order_peaks(samples: &[f64], sample_rate_hz: f64, speed_rpm: f64) -> [f64; 3] {
     let f1 = speed_rpm.abs() / 60.0;
-    [0.5, 1.0, 2.0].map(|k| tone_amplitude(samples, sample_rate_hz, k * f1, ORDER_HALF_WIDTH_BINS as f64))
+    [0.5, 1.0, 2.0].map(|k| tone_amplitude(samples, sample_rate_hz, k * f1, ORDER_HALF_WIDTH_BINS))
 }
 
 /// Where the wrapped rotor angle passes through 0 (mod 2π): for each
@@ -454,9 +419,9 @@ mod tests {
         // Negative speed: the same orders.
         assert_eq!(order_peaks(&x, fs, -4500.0), [h, one, two]);
         // Beyond the Nyquist frequency, or no frequency: nothing.
-        assert_eq!(tone_amplitude(&x, fs, 5000.0, 1.0), 0.0);
-        assert_eq!(tone_amplitude(&x, fs, f64::NAN, 1.0), 0.0);
-        assert_eq!(tone_amplitude(&x[..1], fs, 75.0, 1.0), 0.0);
+        assert_eq!(tone_amplitude(&x, fs, 5000.0, 1), 0.0);
+        assert_eq!(tone_amplitude(&x, fs, f64::NAN, 1), 0.0);
+        assert_eq!(tone_amplitude(&x[..1], fs, 75.0, 1), 0.0);
     }
 
     #[test]
@@ -475,17 +440,23 @@ mod tests {
     }
 
     #[test]
-    fn a_tone_near_an_order_is_read_within_the_range_and_not_beyond_it() {
-        // A whirl 0.6 bin above 0.5X reads its amplitude; 4 bins above, it is
-        // not taken for the order (the window's skirt there is below 1 %).
+    fn a_tone_near_an_order_reads_at_least_its_bin_and_a_far_one_nothing() {
         let (fs, n, f1) = (3200.0, 6400, 8000.0 / 60.0);
         let bin = fs / n as f64;
-        for (offset, low, high) in [(0.6, 0.9999, 1.0001), (4.0, 0.0, 0.01)] {
-            let x = sine(n, fs, &[(3e-6, 0.5 * f1 + offset * bin, 0.7), (1e-4, f1, 0.0)]);
-            let [half, one, _] = order_peaks(&x, fs, 8000.0);
-            assert!(half > low * 3e-6 && half < high * 3e-6, "offset {offset} bin: {half}");
-            assert!((one - 1e-4).abs() < 1e-4 * 1e-4, "{one}");
-        }
+        // A whirl 0.6 bin above ½X: at least what its nearest bin reads
+        // (Hann's scalloping: 85 % or more), never more than it is.
+        let x = sine(n, fs, &[(3e-6, 0.5 * f1 + 0.6 * bin, 0.7), (1e-4, f1, 0.0)]);
+        let [half, one, _] = order_peaks(&x, fs, 8000.0);
+        assert!(half > 0.85 * 3e-6 && half < 3e-6 * (1.0 + 1e-9), "{half}");
+        assert!((one - 1e-4).abs() < 1e-8, "{one}");
+        // A short record of whole pairs of revolutions, as `sweep` takes
+        // (500 rpm, 8 revolutions in 0.96 s: ½X and 1X four bins apart, both
+        // on bins): 1X does not leak into ½X.
+        let (n, f1) = (3072, 500.0 / 60.0);
+        let x = sine(n, fs, &[(1.3e-5, f1, 0.4)]);
+        let [half, one, two] = order_peaks(&x, fs, 500.0);
+        assert!(half < 1e-12 * 1.3e-5 && two < 1e-12 * 1.3e-5, "½X {half}, 2X {two}");
+        assert!((one - 1.3e-5).abs() < 1e-12 * 1.3e-5, "{one}");
     }
 
     /// The angle of a rotor turning at `f` Hz from `phi0`, wrapped.
