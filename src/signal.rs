@@ -98,11 +98,13 @@ pub fn order_amplitude(spectrum: &Spectrum, freq_hz: f64, half_width_bins: usize
 ///   ([`order_amplitude`]), which catches a component close to the order
 ///   but not on it (an oil whirl just below ½X).
 ///
-/// Both are free of the window's side lobes of components that lie on
-/// bins (a record of whole revolutions puts every order on one): a search
-/// between the bins would not be, and would read a 1X four bins away as 1 %
-/// of itself at ½X. 0 if `freq_hz` is not between 0 and the Nyquist
-/// frequency or there are fewer than two samples.
+/// In a record of whole pairs of revolutions (as `sweep` takes) every
+/// order lies on a bin, and both readings are free of the window's side
+/// lobes of the other orders; a search between the bins would not be, and
+/// would read a 1X four bins away as 1 % of itself at ½X. Off the bins a
+/// component leaks in below 3e-4 of its amplitude ten bins away. 0 if
+/// `freq_hz` is not between 0 and the Nyquist frequency or there are fewer
+/// than two samples.
 pub fn tone_amplitude(samples: &[f64], sample_rate_hz: f64, freq_hz: f64, half_width_bins: usize) -> f64 {
     let n = samples.len();
     let f = freq_hz.abs();
