@@ -3,10 +3,10 @@
 
 use nalgebra::SVector;
 
-use super::load::{NlVector, RotorLoad};
+use super::load::{nonlinear, RotorLoad};
 use super::pairs::{model_pair, PEDESTAL_PAIR};
 use super::Model;
-use crate::reduced::{N_NONLINEAR, RUB_NODE};
+use crate::reduced::RUB_NODE;
 use crate::stepper::{Kinematics, NonlinearLoad};
 
 impl<const H: usize> Model<H> {
@@ -49,16 +49,15 @@ impl<const H: usize> Model<H> {
         let m19 = impact.mobility[RUB_NODE / 2];
         let m = m19[RUB_NODE / 2];
         let (impulse, p) = rub.impulse(position, node(&k.velocity), speed, &[[m, 0.0], [0.0, m]]);
-        let q: NlVector = k.displacement.fixed_rows::<N_NONLINEAR>(0).into_owned();
-        let w = |k: &Kinematics<N>| k.velocity.fixed_rows::<N_NONLINEAR>(0).into_owned();
-        let before = self.load.force(&q, &w(k), speed, lambda);
+        let q = nonlinear(&k.displacement);
+        let before = self.load.force(&q, &nonlinear(&k.velocity), speed, lambda);
         for (i, &mi) in m19.iter().enumerate() {
             let j = 2 * model_pair(i);
             k.velocity[j] += mi * impulse[0];
             k.velocity[j + 1] += mi * impulse[1];
         }
         let free = RotorLoad { rub: None, ..self.load };
-        let df = free.force(&q, &w(k), speed, 0.0) - before;
+        let df = free.force(&q, &nonlinear(&k.velocity), speed, 0.0) - before;
         let [px, py] = impulse;
         for i in 0..H {
             let j = 2 * model_pair(i);

@@ -48,6 +48,7 @@
 
 use nalgebra::SVector;
 
+use super::load::nonlinear;
 use super::model::Model;
 use super::pairs::{self, C, NL_PAIRS, PEDESTAL_PAIR};
 use super::{Engine, InternalStep};
@@ -198,11 +199,6 @@ impl<const H: usize> Lean<H> {
         self.operator.h = f64::NAN.to_bits();
         self.operator.s = f64::NAN.to_bits();
     }
-}
-
-/// The nonlinear coordinates' entries of a model-layout vector.
-fn nonlinear<const N: usize>(v: &SVector<f64, N>) -> NlVector {
-    v.fixed_rows::<N_NONLINEAR>(0).into_owned()
 }
 
 impl<const N: usize, const H: usize> Engine<N, H> for Lean<H> {

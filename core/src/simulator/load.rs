@@ -13,6 +13,12 @@ use crate::reduced::{LEFT_JOURNAL, N_NONLINEAR, PEDESTAL, RIGHT_JOURNAL, RUB_NOD
 use crate::stepper::{NonlinearForce, NonlinearLoad};
 
 pub(crate) type NlVector = SVector<f64, N_NONLINEAR>;
+
+/// The nonlinear coordinates' entries of a model-layout vector (they come
+/// first: journals, node 19, pedestal).
+pub(super) fn nonlinear<const N: usize>(v: &SVector<f64, N>) -> NlVector {
+    v.fixed_rows::<N_NONLINEAR>(0).into_owned()
+}
 pub(crate) type NlMatrix = SMatrix<f64, N_NONLINEAR, N_NONLINEAR>;
 
 /// The nonlinear forces of the rotor on its first eight coordinates: both

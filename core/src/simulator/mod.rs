@@ -33,7 +33,6 @@ mod statics;
 
 pub use error::{BuildError, StepError};
 use lean::Lean;
-use load::NlVector;
 pub use load::RotorLoad;
 pub(crate) use model::Model;
 pub use model::RotorModel;
@@ -170,8 +169,7 @@ impl<const N: usize, const H: usize> Simulator<N, H> {
     /// rotor's small vibrations, for modes and Campbell diagrams.
     pub fn linearized(&self) -> LinearDynamics<N> {
         let k = &self.state.kinematics;
-        let q: NlVector = k.displacement.fixed_rows::<N_NONLINEAR>(0).into_owned();
-        let w: NlVector = k.velocity.fixed_rows::<N_NONLINEAR>(0).into_owned();
+        let (q, w) = (load::nonlinear(&k.displacement), load::nonlinear(&k.velocity));
         let f = self.model.load.evaluate(&q, &w, self.state.speed, self.state.multiplier);
         let mut lin = self.model.dense_dynamics();
         for i in 0..N_NONLINEAR {

@@ -3,7 +3,7 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use super::load::NlVector;
+use super::load::{nonlinear, NlVector};
 use super::pairs::{self, mul_add, C, NL_PAIRS, PEDESTAL_PAIR};
 use super::{BuildError, Model};
 use crate::linalg::{Cholesky, Lu};
@@ -83,7 +83,6 @@ impl<const H: usize> Model<H> {
     #[inline(never)]
     fn acceleration<const N: usize>(&self, k: &Kinematics<N>, speed: f64) -> Result<SVector<f64, N>, BuildError> {
         let (u, v) = (&k.displacement, &k.velocity);
-        let nonlinear = |x: &SVector<f64, N>| -> NlVector { x.fixed_rows::<N_NONLINEAR>(0).into_owned() };
         let f = self.load.force(&nonlinear(u), &nonlinear(v), speed, 0.0);
         let ext = self.external_load::<N>(0.0, speed, 0.0);
         let (z, zd) = (pairs::shaft::<N, H>(u), pairs::shaft::<N, H>(v));
