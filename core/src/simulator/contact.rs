@@ -37,10 +37,8 @@ impl<const H: usize> Model<H> {
     /// `P`, so the mean normal force over the step is `F_n/2 + P/h`.
     pub(crate) fn close_contact<const N: usize>(&self, k: &mut Kinematics<N>, h: f64, speed: f64, lambda: f64) -> f64 {
         let Some(rub) = self.load.rub.as_ref() else { return 0.0 };
-        let c = self.load.casing_centre;
         let node = |v: &SVector<f64, N>| [v[RUB_NODE], v[RUB_NODE + 1]];
-        let [x, y] = node(&k.displacement);
-        let position = [x - c[0], y - c[1]];
+        let position = self.load.rub_position(&k.displacement);
         let touching = rub.contact(position, lambda).normal_force;
         if self.load.rub_tolerance.is_infinite() || touching <= 0.0 {
             return touching;

@@ -37,6 +37,15 @@ fn pair(v: &NlVector, i: usize) -> [f64; 2] {
     [v[i], v[i + 1]]
 }
 
+impl RotorLoad {
+    /// Node 19's position relative to the casing centre, m, from `u` in the
+    /// model's layout (the nonlinear coordinates first).
+    #[inline]
+    pub(super) fn rub_position<const N: usize>(&self, u: &SVector<f64, N>) -> [f64; 2] {
+        [u[RUB_NODE] - self.casing_centre[0], u[RUB_NODE + 1] - self.casing_centre[1]]
+    }
+}
+
 /// The planar laws of the load at one state: each film and the rub as a
 /// force with (optionally) its tangents, the support as force and slope.
 struct Laws {
@@ -65,8 +74,7 @@ impl RotorLoad {
         let right = film([q[j] - q[p], q[j + 1] - q[p + 1]], [w[j] - w[p], w[j + 1] - w[p + 1]]);
         let rub = match &self.rub {
             Some(rub) => {
-                let x = pair(q, RUB_NODE);
-                let x = [x[0] - self.casing_centre[0], x[1] - self.casing_centre[1]];
+                let x = self.rub_position(q);
                 let v = pair(w, RUB_NODE);
                 if tangents {
                     rub.force(x, v, speed, lambda).tangent
@@ -179,8 +187,7 @@ impl NonlinearLoad<N_NONLINEAR> for RotorLoad {
         if self.rub_tolerance.is_infinite() {
             return None;
         }
-        let p = pair(q, RUB_NODE);
-        let r = rub.contact([p[0] - self.casing_centre[0], p[1] - self.casing_centre[1]], lambda);
+        let r = rub.contact(self.rub_position(q), lambda);
         if r.normal_force <= 0.0 {
             return (lambda != 0.0).then_some(0.0);
         }

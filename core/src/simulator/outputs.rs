@@ -97,10 +97,7 @@ impl<const N: usize, const H: usize> Simulator<N, H> {
         let (d1, d2) = ([a, b], [c, d]);
         // Touching: the step's contact carried load, or the persisting one does.
         let touching = match &model.load.rub {
-            Some(rub) => {
-                let c = model.load.casing_centre;
-                rub.contact([u[RUB_NODE] - c[0], u[RUB_NODE + 1] - c[1]], state.multiplier).normal_force > 0.0
-            }
+            Some(rub) => rub.contact(model.load.rub_position(u), state.multiplier).normal_force > 0.0,
             None => false,
         };
         Outputs {
@@ -144,8 +141,7 @@ fn torque_terms<const N: usize, const H: usize>(
         + bearing_drag(&load.bearing, relative(u), relative(v), speed);
     let rub = match &load.rub {
         Some(rub) => {
-            let c = load.casing_centre;
-            let position = [u[RUB_NODE] - c[0], u[RUB_NODE + 1] - c[1]];
+            let position = load.rub_position(u);
             let normal = rub.contact(position, lambda).normal_force;
             rub_torque(rub, position, pair(v, RUB_NODE), speed, normal)
         }
@@ -221,8 +217,7 @@ impl SpinImpulse {
         sum.unbalance += 0.5 * h * (self.start.unbalance + end.unbalance);
         sum.rub += match &model.load.rub {
             Some(rub) if model.load.rub_tolerance.is_finite() => {
-                let c = model.load.casing_centre;
-                let position = [k.displacement[RUB_NODE] - c[0], k.displacement[RUB_NODE + 1] - c[1]];
+                let position = model.load.rub_position(&k.displacement);
                 // f R_d s per newton of normal force (the law is linear in
                 // it), at the velocity before the impulse, as `Rub::impulse`.
                 h * contact_force * rub_torque(rub, position, rub_velocity, speed, 1.0)
