@@ -23,6 +23,13 @@ use rotorbed_core::reduced::{DISC1, DISC2, LEFT_JOURNAL, PEDESTAL, RIGHT_JOURNAL
 use rotorbed_core::{Parameters, Simulator, State};
 use std::f64::consts::{PI, TAU};
 
+/// One internal step `h` of a communication step held at `w` whose start
+/// jumped to `w`: the jump with its first internal step, as the coarse
+/// simulator takes it.
+fn internal_step(sim: &mut Simulator, h: f64, w: f64, first: bool) {
+    if first { sim.step_from(h, w, w) } else { sim.step(h, w) }.unwrap();
+}
+
 fn faults_off(mut p: Parameters) -> Parameters {
     p.rub.enabled = false;
     p.looseness.enabled = false;
@@ -172,11 +179,7 @@ fn spin_momentum_balances_over_a_held_run_up() {
         start.speed = w;
         let mut before = terms(&p, casing, &start);
         for k in 0..per {
-            if k == 0 {
-                fine.step_from(h, w, w).unwrap();
-            } else {
-                fine.step(h, w).unwrap();
-            }
+            internal_step(&mut fine, h, w, k == 0);
             fine_impulse += fine.outputs().drive_torque * h;
             let after = terms(&p, casing, &fine.state());
             integral += 0.5 * h * (before + after);
@@ -306,11 +309,7 @@ fn rigid_casing_impulse_is_grid_independent() {
         let mut a = fine.state();
         a.speed = w;
         for k in 0..per {
-            if k == 0 {
-                fine.step_from(h, w, w).unwrap();
-            } else {
-                fine.step(h, w).unwrap();
-            }
+            internal_step(&mut fine, h, w, k == 0);
             fine_impulse += fine.outputs().drive_torque * h;
             touching += fine.outputs().rub_contact as usize;
             let b = fine.state();
