@@ -542,24 +542,32 @@ fn random_calls_with_random_arguments_give_legal_statuses_and_never_panic() {
     }
 }
 
-#[test]
-fn fmi3_steps_report_the_last_successful_time_and_check_value_counts() {
-    let token = std::ffi::CString::new(f3::token::<M>()).unwrap();
+/// An FMI 3.0 Co-Simulation instance of `M` named "i", without logging,
+/// asking for event mode or not.
+unsafe fn instantiate_fmi3(token: &std::ffi::CStr, event_mode: bool) -> *mut c_void {
     unsafe {
-        let c = f3::fmi3InstantiateCoSimulation::<M>(
+        f3::fmi3InstantiateCoSimulation::<M>(
             c"i".as_ptr(),
             token.as_ptr(),
             ptr::null(),
             false,
             false,
-            false,
+            event_mode,
             false,
             ptr::null(),
             0,
             ptr::null_mut(),
             None,
             None,
-        );
+        )
+    }
+}
+
+#[test]
+fn fmi3_steps_report_the_last_successful_time_and_check_value_counts() {
+    let token = std::ffi::CString::new(f3::token::<M>()).unwrap();
+    unsafe {
+        let c = instantiate_fmi3(&token, false);
         assert!(!c.is_null());
         assert_eq!(f3::fmi3EnterInitializationMode::<M>(c, false, 0.0, 2.0, false, 0.0), 0);
         assert_eq!(f3::fmi3ExitInitializationMode::<M>(c), 0);
@@ -594,20 +602,7 @@ fn fmi3_steps_report_the_last_successful_time_and_check_value_counts() {
         assert_eq!(f3::fmi3Terminate::<M>(c), 0);
         f3::fmi3FreeInstance::<M>(c);
         // Event mode is refused at instantiation.
-        let c = f3::fmi3InstantiateCoSimulation::<M>(
-            c"i".as_ptr(),
-            token.as_ptr(),
-            ptr::null(),
-            false,
-            false,
-            true,
-            false,
-            ptr::null(),
-            0,
-            ptr::null_mut(),
-            None,
-            None,
-        );
+        let c = instantiate_fmi3(&token, true);
         assert!(c.is_null());
     }
 }
@@ -645,20 +640,7 @@ fn no_step_goes_past_a_defined_stop_time() {
     // FMI 3.0: fmi3EnterInitializationMode(…, stopTimeDefined, stopTime).
     let token = std::ffi::CString::new(f3::token::<M>()).unwrap();
     unsafe {
-        let c = f3::fmi3InstantiateCoSimulation::<M>(
-            c"i".as_ptr(),
-            token.as_ptr(),
-            ptr::null(),
-            false,
-            false,
-            false,
-            false,
-            ptr::null(),
-            0,
-            ptr::null_mut(),
-            None,
-            None,
-        );
+        let c = instantiate_fmi3(&token, false);
         assert_eq!(f3::fmi3EnterInitializationMode::<M>(c, false, 0.0, 2.0, true, 1.0), 3);
         f3::fmi3Reset::<M>(c);
         assert_eq!(f3::fmi3EnterInitializationMode::<M>(c, false, 0.0, 2.0, true, 2.5), 0);
