@@ -86,26 +86,14 @@ pub fn order_amplitude(spectrum: &Spectrum, freq_hz: f64, half_width_bins: usize
     (lo..=hi).map(|k| spectrum.amplitudes[k]).fold(0.0, f64::max)
 }
 
-/// The amplitude of the component at `freq_hz` in `samples` taken at
-/// `sample_rate_hz` (an order of the running speed): the larger of
-/// * the windowed Fourier sum at `freq_hz` itself, `A = 2 |Σ wₖ xₖ
-///   e^{−2πi f k/fₛ}| / Σ wₖ` (the mean removed, the periodic Hann window of
-///   [`amplitude_spectrum`]), which reads a sinusoid at `freq_hz` exactly
-///   whatever the record's length, where its nearest bin can read up to
-///   15 % low (a record of 2 s at 8000 rpm holds 266⅔ revolutions: 1X lies
-///   a third of a bin off, and its bin reads 7 % low); and
-/// * the largest bin of the spectrum within `half_width_bins` bins of it
-///   ([`order_amplitude`]), which catches a component close to the order
-///   but not on it (an oil whirl just below ½X).
-///
-/// In a record of whole pairs of revolutions (as `sweep` takes) every
-/// order lies on a bin, and both readings are free of the window's side
-/// lobes of the other orders; a search between the bins would not be, and
-/// would read a 1X four bins away as 1 % of itself at ½X. Off the bins a
-/// component leaks in below 3e-4 of its amplitude ten bins away. 0 if
-/// `freq_hz` is not between 0 and the Nyquist frequency or there are fewer
-/// than two samples.
-pub fn tone_amplitude(samples: &[f64], sample_rate_hz: f64, freq_hz: f64, half_width_bins: usize) -> f64 {
+/// The amplitude at exactly `freq_hz` of `samples` taken at
+/// `sample_rate_hz`: the windowed Fourier sum `A = 2 |Σ wₖ xₖ
+/// e^{−2πi f k/fₛ}| / Σ wₖ`, the mean removed, with the periodic Hann window
+/// of [`amplitude_spectrum`]. It reads a sinusoid at `freq_hz` exactly
+/// whatever the record's length, where the spectrum's nearest bin can read
+/// up to 15 % low. 0 if `freq_hz` is not between 0 and the Nyquist
+/// frequency or there are fewer than two samples.
+pub fn fourier_amplitude(samples: &[f64], sample_rate_hz: f64, freq_hz: f64) -> f64 {
     let n = samples.len();
     let f = freq_hz.abs();
     if n < 2 || !(f > 0.0 && f < 0.5 * sample_rate_hz) {
@@ -119,16 +107,31 @@ pub fn tone_amplitude(samples: &[f64], sample_rate_hz: f64, freq_hz: f64, half_w
         sum += Complex::from_polar(w * (x - mean), -omega * k as f64);
         gain += w;
     }
-    let exact = 2.0 * sum.norm() / gain;
-    exact.max(order_amplitude(&amplitude_spectrum(samples, sample_rate_hz), f, half_width_bins))
+    2.0 * sum.norm() / gain
 }
 
 /// The ½X, 1X and 2X amplitudes of `samples` (taken at `sample_rate_hz`,
-/// constant speed `speed_rpm`): [`tone_amplitude`] within
-/// [`ORDER_HALF_WIDTH_BINS`] of each order.
+/// constant speed `speed_rpm`). Each is the larger of
+/// * the Fourier sum at the order's frequency itself
+///   ([`fourier_amplitude`]), exact for a component there (a record of 2 s
+///   at 8000 rpm holds 266⅔ revolutions: 1X lies a third of a bin off, and
+///   its bin reads 7 % low); and
+/// * the largest bin of the spectrum within [`ORDER_HALF_WIDTH_BINS`] of it
+///   ([`order_amplitude`]), which catches a component close to the order
+///   but not on it (an oil whirl just below ½X).
+///
+/// In a record of whole pairs of revolutions (as `sweep` takes) every
+/// order lies on a bin, and both readings are free of the window's side
+/// lobes of the other orders; a search between the bins would not be, and
+/// would read a 1X four bins away as 1 % of itself at ½X. Off the bins a
+/// component leaks in below 3e-4 of its amplitude ten bins away.
 pub fn order_peaks(samples: &[f64], sample_rate_hz: f64, speed_rpm: f64) -> [f64; 3] {
     let f1 = speed_rpm.abs() / 60.0;
-    [0.5, 1.0, 2.0].map(|k| tone_amplitude(samples, sample_rate_hz, k * f1, ORDER_HALF_WIDTH_BINS))
+    let spectrum = amplitude_spectrum(samples, sample_rate_hz);
+    [0.5, 1.0, 2.0].map(|k| {
+        let bins = order_amplitude(&spectrum, k * f1, ORDER_HALF_WIDTH_BINS);
+        fourier_amplitude(samples, sample_rate_hz, k * f1).max(bins)
+    })
 }
 
 /// Where the wrapped rotor angle passes through 0 (mod 2π): for each
@@ -421,9 +424,10 @@ mod tests {
         // Negative speed: the same orders.
         assert_eq!(order_peaks(&x, fs, -4500.0), [h, one, two]);
         // Beyond the Nyquist frequency, or no frequency: nothing.
-        assert_eq!(tone_amplitude(&x, fs, 5000.0, 1), 0.0);
-        assert_eq!(tone_amplitude(&x, fs, f64::NAN, 1), 0.0);
-        assert_eq!(tone_amplitude(&x[..1], fs, 75.0, 1), 0.0);
+        assert_eq!(fourier_amplitude(&x, fs, 5000.0), 0.0);
+        assert_eq!(fourier_amplitude(&x, fs, f64::NAN), 0.0);
+        assert_eq!(fourier_amplitude(&x[..1], fs, 75.0), 0.0);
+        assert_eq!(order_peaks(&x, fs, 200_000.0)[1], 0.0);
     }
 
     #[test]

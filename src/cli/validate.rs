@@ -165,9 +165,10 @@ pub fn record_from(sim: &mut AnySimulator, rpm: f64, settle: f64, length: f64) -
     let one_x = |c: &[f64]| order_peaks(c, SAMPLE_RATE, rpm)[1];
     let points = poincare(&ch[4], &ch[0], &ch[1]);
     let size = orbit_size(&ch[0], &ch[1]);
+    let disc2_peaks = order_peaks(&ch[0], SAMPLE_RATE, rpm);
     Ok(Record {
-        disc2_peaks: order_peaks(&ch[0], SAMPLE_RATE, rpm),
-        one_x: [one_x(&ch[0]), one_x(&ch[1]), one_x(&ch[2]), one_x(&ch[3])],
+        disc2_peaks,
+        one_x: [disc2_peaks[1], one_x(&ch[1]), one_x(&ch[2]), one_x(&ch[3])],
         period: period_count(&points, size, PERIOD_TOLERANCE),
         motion: classify(&points, size, RETURN_TOLERANCE, MAX_PERIOD),
     })
