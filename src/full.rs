@@ -1,55 +1,89 @@
-//! The full-order shaft: all 25 nodes (100 DOF) assembled from the same
-//! elements the core uses, as dynamic-size matrices; its Rayleigh damping
-//! (paper eqs. (8)–(9)); and the full-order model in the simulator's layout.
+//! The full-order shaft of a rotor file: every node (4 DOF each; the
+//! paper's 25 nodes are 100) assembled from the same elements the core
+//! uses, as dynamic-size matrices; its Rayleigh damping (paper eqs.
+//! (8)–(9)); and the paper rotor's full-order model in the simulator's
+//! layout.
 
 use nalgebra::{DMatrix, DVector};
 use rotorbed_core::params::Parameters;
 use rotorbed_core::reduced::rayleigh_coefficients;
 
-use crate::linear::{distinct, natural_frequencies_hz};
-use rotorbed_core::assembly::{assemble_shaft, shaft_weight, ShaftMatrix};
+use crate::linear::natural_frequencies_hz;
+use crate::rotor::{Damping, Rotor};
+use rotorbed_core::assembly::{assemble, weight, ShaftMatrix};
 use rotorbed_core::geometry::{shaft_dof, NodeDof, N_SHAFT_DOF};
 
-/// Mass, stiffness and gyroscopic matrices of the free shaft, and its
-/// weight per unit gravity.
+/// Mass, stiffness and gyroscopic matrices of the free shaft with its
+/// discs, its weight per unit gravity, and where its bearings stand.
 #[derive(Clone, Debug)]
 pub struct FullShaft {
-    /// `M`, 100 × 100.
+    /// `M`, 4 × nodes square (100 × 100 for the paper's rotor).
     pub mass: DMatrix<f64>,
-    /// `K`, 100 × 100 (free-free: singular).
+    /// `K` (free-free: singular).
     pub stiffness: DMatrix<f64>,
-    /// `G`, 100 × 100, skew-symmetric.
+    /// `G`, skew-symmetric.
     pub gyroscopic: DMatrix<f64>,
-    /// Consistent nodal load of the shaft's weight for g = 1 m/s² (in −y).
+    /// Consistent nodal load of the weight for g = 1 m/s² (in −y).
     pub weight_per_g: DVector<f64>,
-}
-
-fn assembled(which: ShaftMatrix) -> DMatrix<f64> {
-    let mut m = DMatrix::zeros(N_SHAFT_DOF, N_SHAFT_DOF);
-    assemble_shaft(which, |i, j, v| m[(i, j)] += v);
-    m
+    /// The bearings' nodes (0-based): where the reference supports of the
+    /// Rayleigh damping and of the linear validation cases stand.
+    pub support_nodes: Vec<usize>,
+    /// Stiffness of the Rayleigh reference supports, N/m.
+    pub rayleigh_support_stiffness: f64,
 }
 
 impl FullShaft {
-    /// Assembles the shaft of Table 1 of the paper (docs/model.md).
+    /// Assembles the shaft of Table 1 of the paper (`rotors/paper.toml`;
+    /// docs/model.md).
     pub fn new() -> Self {
-        let mut weight_per_g = DVector::zeros(N_SHAFT_DOF);
-        shaft_weight(1.0, |i, v| weight_per_g[i] += v);
+        Self::of(&Rotor::paper())
+    }
+
+    /// Assembles the shaft elements and rigid discs of `rotor`.
+    pub fn of(rotor: &Rotor) -> Self {
+        let elements = rotor.shaft_elements();
+        let n = 4 * rotor.n_nodes();
+        let assembled = |which: ShaftMatrix| {
+            let mut m = DMatrix::zeros(n, n);
+            assemble(&elements, which, |i, j, v| m[(i, j)] += v);
+            m
+        };
+        let (mut mass, mut gyroscopic) = (assembled(ShaftMatrix::Mass), assembled(ShaftMatrix::Gyroscopic));
+        let mut weight_per_g = DVector::zeros(n);
+        weight(&elements, 1.0, |i, v| weight_per_g[i] += v);
+        for disc in &rotor.discs {
+            let first = 4 * disc.node;
+            let (dm, dg) = (disc.element.mass(), disc.element.gyroscopic());
+            for i in 0..4 {
+                for j in 0..4 {
+                    mass[(first + i, first + j)] += dm[(i, j)];
+                    gyroscopic[(first + i, first + j)] += dg[(i, j)];
+                }
+            }
+            weight_per_g[first + 1] -= disc.element.mass;
+        }
+        let rayleigh_support_stiffness = match rotor.damping {
+            Damping::Rayleigh { support_stiffness, .. } => support_stiffness,
+            Damping::Coefficients { .. } => 1e9,
+        };
         Self {
-            mass: assembled(ShaftMatrix::Mass),
+            mass,
             stiffness: assembled(ShaftMatrix::Stiffness),
-            gyroscopic: assembled(ShaftMatrix::Gyroscopic),
+            gyroscopic,
             weight_per_g,
+            support_nodes: rotor.bearings.iter().map(|b| b.node).collect(),
+            rayleigh_support_stiffness,
         }
     }
 
     /// Stiffness with isotropic linear springs of `k` N/m in x and y at
-    /// nodes 1 and 25 (the linear supports of the validation cases).
+    /// the bearings' nodes (nodes 1 and 25 of the paper's rotor: the linear
+    /// supports of the validation cases).
     pub fn stiffness_on_supports(&self, k: f64) -> DMatrix<f64> {
         let mut s = self.stiffness.clone();
-        for node in [1, 25] {
-            for dof in [NodeDof::X, NodeDof::Y] {
-                let i = shaft_dof(node, dof);
+        for &node in &self.support_nodes {
+            for dof in [0, 1] {
+                let i = 4 * node + dof;
                 s[(i, i)] += k;
             }
         }
@@ -58,12 +92,19 @@ impl FullShaft {
 }
 
 impl FullShaft {
-    /// First two bending frequencies of the shaft on 1e9 N/m supports at
-    /// rest, rad/s: the reference frequencies of the Rayleigh damping
-    /// (docs/model.md, Damping).
+    /// First two bending frequencies of the shaft on its Rayleigh reference
+    /// supports (1e9 N/m for the paper's rotor) at rest, rad/s: the
+    /// reference frequencies of the Rayleigh damping (docs/model.md, Damping).
     pub fn rayleigh_omega(&self) -> [f64; 2] {
-        let f = distinct(&natural_frequencies_hz(&self.mass, &self.stiffness_on_supports(1e9)), 1e-6);
-        [f[0] * std::f64::consts::TAU, f[1] * std::f64::consts::TAU]
+        let k = self.stiffness_on_supports(self.rayleigh_support_stiffness);
+        // The shaft on isotropic supports is isotropic: its frequencies come
+        // in x/y twins, equal but for rounding, and the rounding of a low
+        // mode grows with the spread of the rotor's stiffnesses and masses
+        // (a few 1e-6 of a 0.5 Hz mode of a long shaft with a heavy disc):
+        // the first two bending frequencies are the first of each of the
+        // first two twins, whatever their rounding.
+        let f = natural_frequencies_hz(&self.mass, &k);
+        [f[0] * std::f64::consts::TAU, f[2] * std::f64::consts::TAU]
     }
 
     /// Rayleigh `(α, β)` of the shaft's damping `C = α M + β K` (paper
@@ -154,4 +195,102 @@ impl FullShaft {
 pub fn rotor_model() -> &'static rotorbed_core::RotorModel<H_FULL> {
     static MODEL: std::sync::OnceLock<Box<rotorbed_core::RotorModel<H_FULL>>> = std::sync::OnceLock::new();
     MODEL.get_or_init(|| FullShaft::new().rotor_model())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The shaft of a random rotor file (rotorbed-fuzz rotor-files, seed 1,
+    /// file 121): a long aluminium shaft with an 85 kg disc, whose first
+    /// x/y twins at 0.49 Hz differ by 1.4e-6 in rounding.
+    const TWINS_SPLIT: &str = r#"
+[rotor]
+name = "twins"
+first_node = 0
+
+[[material]]
+name = "aluminium"
+density = 2.7626878308273454e3
+youngs_modulus = 70243276288.62286
+poisson_ratio = 0.33
+
+[[shaft]]
+count = 3
+length = 0.014750146842866171
+outer_diameter = 0.013164580314442897
+material = "aluminium"
+
+[[shaft]]
+count = 8
+length = 0.21357098744029776
+outer_diameter = 1.3238689904632303e-2
+material = "aluminium"
+
+[[shaft]]
+count = 3
+length = 0.04033667761589086
+outer_diameter = 0.013052427604174613
+inner_diameter = 0.009362628540010314
+material = "aluminium"
+
+[[shaft]]
+count = 4
+length = 0.06051683296997164
+outer_diameter = 1.2740787543254155e-2
+inner_diameter = 0.010123496847123308
+material = "aluminium"
+
+[[shaft]]
+count = 4
+length = 0.10149230270290838
+outer_diameter = 0.03317833889721766
+material = "aluminium"
+
+[[shaft]]
+count = 2
+length = 0.26107416325322125
+outer_diameter = 2.85881273000465e-2
+inner_diameter = 3.353243130778293e-3
+material = "aluminium"
+
+[[disc]]
+node = 8
+mass = 84.6911468615897
+polar_inertia = 0.06650408341768937
+diametral_inertia = 9.46509637137293e-2
+
+[[bearing]]
+node = 11
+type = "linear"
+kxx = 1e6
+kyy = 1e6
+
+[[bearing]]
+node = 16
+type = "linear"
+kxx = 1e6
+kyy = 1e6
+
+[[bearing]]
+node = 24
+type = "linear"
+kxx = 1e6
+kyy = 1e6
+"#;
+
+    /// The Rayleigh reference frequencies are the first two bending modes,
+    /// not a mode and its own twin split by rounding (which gave ω₁ ≈ ω₂,
+    /// α and β of 1e5 times their size, and damped modes that nalgebra's
+    /// Schur iteration never converged on).
+    #[test]
+    fn the_rayleigh_frequencies_are_two_modes_not_one_modes_twins() {
+        let shaft = FullShaft::of(&Rotor::from_toml(TWINS_SPLIT, "twins.toml").unwrap());
+        let k = shaft.stiffness_on_supports(shaft.rayleigh_support_stiffness);
+        let f = natural_frequencies_hz(&shaft.mass, &k);
+        assert!((f[1] - f[0]).abs() > 1e-6 * f[0], "the fixture's twins must be split by more than 1e-6: {f:?}");
+        let [w1, w2] = shaft.rayleigh_omega();
+        assert_eq!(w1, f[0] * std::f64::consts::TAU);
+        assert!(w2 > 10.0 * w1, "{w1} and {w2} rad/s: the second is the first's twin");
+    }
 }

@@ -10,10 +10,11 @@
 //! | layer | modules | uses |
 //! |---|---|---|
 //! | linear algebra | [`linear`] (eigenproblems, damped modes, forced response) | nothing of the crate |
-//! | model | [`full`] (the full-order shaft, its Rayleigh damping, its simulator layout) | `linear` |
-//! | reduction | [`reduction`] (Craig-Bampton, the lift back to the full model), [`codegen`] | `full`, `linear` |
-//! | analyses | [`study`] (linear rotors, mode-count study) | `reduction`, `full`, `linear` |
 //! | signals, pictures | [`signal`], [`plot`]; [`bands`] (frequency components) | nothing of the crate; `bands` uses `signal` |
+//! | rotor file | [`rotor`] (the schema read and checked, the rotor drawn) | `plot` |
+//! | model | [`full`] (the full-order shaft of a rotor file, its Rayleigh damping, the paper rotor's simulator layout) | `rotor`, `linear` |
+//! | reduction | [`reduction`] (Craig-Bampton, the lift back to the full model), [`codegen`] | `full`, `linear` |
+//! | analyses | [`study`] (linear rotors, mode-count study), [`linear_model`] (any rotor file's linear model: films linearised at the static equilibrium, modes) | `reduction`, `full`, `rotor`, `linear` |
 //! | command line | [`cli`] | all of the above |
 //!
 //! `tests/layers.rs` checks this order.
@@ -22,7 +23,9 @@ pub mod cli;
 pub mod codegen;
 pub mod full;
 pub mod linear;
+pub mod linear_model;
 pub mod plot;
 pub mod reduction;
+pub mod rotor;
 pub mod signal;
 pub mod study;

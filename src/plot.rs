@@ -17,9 +17,10 @@ use plotters::style::{register_font, FontStyle};
 static DEJAVU_SANS: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
 
 /// The family name the charts use.
-const FONT: &str = "sans-serif";
+pub const FONT: &str = "sans-serif";
 
-fn ensure_font() {
+/// Registers the embedded font as [`FONT`] (once; every drawing calls it first).
+pub fn ensure_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         for style in [FontStyle::Normal, FontStyle::Bold, FontStyle::Italic, FontStyle::Oblique] {

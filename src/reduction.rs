@@ -21,6 +21,7 @@ use rotorbed_core::State;
 
 use crate::full::{simulator_order, FullShaft, N_FULL};
 use crate::linear::generalized_eigen;
+use crate::rotor::{ReductionChoice, Rotor};
 
 /// Fixed-interface modes of the core's reduction: the committed count, which
 /// `rotorbed-reduce --modes N` changes (the choice is argued in
@@ -78,10 +79,37 @@ fn interior_modes(shaft: &FullShaft, interior: &[usize], modes: usize) -> (Vec<f
 }
 
 impl Reduction {
-    /// Reduces `shaft` onto [`BOUNDARY`] plus `modes` fixed-interface modes.
+    /// Reduces the paper's `shaft` onto [`BOUNDARY`] plus `modes`
+    /// fixed-interface modes (the core's reduction).
     pub fn new(shaft: &FullShaft, modes: usize) -> Self {
-        let b = boundary_dofs();
-        let i: Vec<usize> = (0..N_SHAFT_DOF).filter(|d| !b.contains(d)).collect();
+        assert_eq!(shaft.mass.nrows(), N_SHAFT_DOF, "the core's boundary is the paper rotor's");
+        Self::with_boundary(shaft, &boundary_dofs(), modes)
+    }
+
+    /// Reduces the shaft of `rotor` (assembled as `shaft`) onto the x and y
+    /// of its boundary nodes ([`Rotor::boundary_nodes`]) plus the modes its
+    /// file asks for: a count, or every fixed-interface mode up to a
+    /// frequency.
+    pub fn of_rotor(shaft: &FullShaft, rotor: &Rotor) -> Self {
+        let boundary: Vec<usize> = rotor.boundary_nodes().iter().flat_map(|&n| [4 * n, 4 * n + 1]).collect();
+        let modes = match rotor.reduction {
+            ReductionChoice::Modes(m) => m,
+            ReductionChoice::MaxFrequency(hz) => {
+                let interior: Vec<usize> = (0..shaft.mass.nrows()).filter(|d| !boundary.contains(d)).collect();
+                // Every twin pair there is (the x–z plane has half the interior DOF).
+                let (freqs, _) = interior_modes(shaft, &interior, interior.len() / 2 * 2);
+                2 * freqs.chunks(2).take_while(|pair| pair[0] <= hz).count()
+            }
+        };
+        Self::with_boundary(shaft, &boundary, modes)
+    }
+
+    /// Reduces `shaft` onto the shaft DOF `b` (kept physical, in this
+    /// order) plus `modes` fixed-interface modes.
+    pub fn with_boundary(shaft: &FullShaft, b: &[usize], modes: usize) -> Self {
+        let n_dof = shaft.mass.nrows();
+        let b = b.to_vec();
+        let i: Vec<usize> = (0..n_dof).filter(|d| !b.contains(d)).collect();
         let pick =
             |a: &DMatrix<f64>, r: &[usize], c: &[usize]| DMatrix::from_fn(r.len(), c.len(), |x, y| a[(r[x], c[y])]);
         let k_ii = pick(&shaft.stiffness, &i, &i);
@@ -89,7 +117,7 @@ impl Reduction {
         let psi = -k_ii.clone().lu().solve(&k_ib).expect("interior stiffness is regular with the boundary held");
         let (values, phi) = interior_modes(shaft, &i, modes);
         let n = b.len() + modes;
-        let mut t = DMatrix::zeros(N_SHAFT_DOF, n);
+        let mut t = DMatrix::zeros(n_dof, n);
         for (c, &row) in b.iter().enumerate() {
             t[(row, c)] = 1.0;
         }

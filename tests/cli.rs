@@ -384,3 +384,89 @@ fn validate_exits_zero_with_either_casing() {
         assert_eq!(stdout.lines().filter(|l| l.ends_with("  pass")).count(), 44, "{casing:?}\n{stdout}");
     }
 }
+
+/// `rotorbed rotor FILE`: the summary of the paper's rotor and its picture.
+#[test]
+fn the_rotor_command_summarises_and_draws_a_rotor() {
+    let dir = scratch("rotor");
+    let out = rotorbed(&["rotor", "rotors/paper.toml", "--out", dir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    for needle in [
+        "24 elements, 25 nodes (1 to 25), 0.860 m",
+        "bearing journal_right at node 25",
+        "on pedestal pedestal",
+        "rub rub at node 19",
+        "full-order model: 102 coordinates; nonlinear coordinates: 8",
+        "12 boundary translations + 12 modes",
+        ": 26 coordinates",
+    ] {
+        assert!(text.contains(needle), "`{needle}` not in:\n{text}");
+    }
+    assert_png(&dir.join("rotor.png"));
+    let out = rotorbed(&["rotor", "rotors/three-bearing.toml", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["nodes"], 21);
+    assert_eq!(v["bearings"].as_array().unwrap().len(), 3);
+    assert_eq!(v["bearings"][1]["type"], "linear");
+    // 3 bearing nodes and one pedestal: (3 + 1) × 2 nonlinear coordinates.
+    assert_eq!(v["nonlinear_coordinates"], 8);
+}
+
+/// A bad rotor file: exit code 2 and one line naming the file, the line,
+/// the element and the field; never a panic.
+#[test]
+fn a_bad_rotor_file_is_one_line_naming_where_and_what() {
+    let dir = scratch("bad-rotor");
+    let paper = std::fs::read_to_string("rotors/paper.toml").unwrap();
+    let file = dir.join("bad.toml");
+    let cases = [
+        ("viscosity = 0.04           # Pa·s", "viscosty = 0.04", "[[bearing]] 1 \"journal_left\": `viscosty` is not a field"),
+        ("node = 19", "node = 40", "[[rub]] 1 \"rub\": `node` is node 40, which does not exist"),
+        ("length = 0.010\nouter_diameter = 0.020\nmaterial = \"steel\"\n\n[[shaft]]\ncount = 5", "length = 40\nouter_diameter = 0.020\nmaterial = \"steel\"\n\n[[shaft]]\ncount = 5", "[[shaft]] 1: `length` is 40: it must be more than 0 and at most 20 m (40 m is out of all proportion for this field: a unit slip?)"),
+    ];
+    for (from, to, expected) in cases {
+        std::fs::write(&file, paper.replacen(from, to, 1)).unwrap();
+        for command in [
+            vec!["rotor", file.to_str().unwrap()],
+            vec!["modes", "--rotor", file.to_str().unwrap(), "--speed-rpm", "3000"],
+        ] {
+            let out = rotorbed(&command);
+            assert_eq!(out.status.code(), Some(2), "{command:?}");
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(err.lines().count(), 1, "{err}");
+            assert!(err.contains(&format!("{}:", file.display())), "{err}");
+            assert!(err.contains(expected), "`{expected}` not in {err}");
+            assert!(!err.contains("panicked"), "{err}");
+        }
+    }
+}
+
+/// `modes --rotor`: any rotor file's modes, and a paper parameter beside
+/// a rotor file is refused (the rotor file holds the rotor's values).
+#[test]
+fn modes_of_a_rotor_file() {
+    let out =
+        rotorbed(&["modes", "--rotor", "rotors/overhung.toml", "--speed-rpm", "2950", "--model", "full", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let modes = v["modes"].as_array().unwrap();
+    assert!(modes.len() >= 3, "{v}");
+    let f: Vec<f64> = modes.iter().map(|m| m["frequency_hz"].as_f64().unwrap()).collect();
+    assert!(f.windows(2).all(|w| w[0] <= w[1]), "{f:?}");
+    let dir = scratch("rotor-params");
+    let params = dir.join("p.toml");
+    std::fs::write(&params, "bearing.clearance = 2e-4\n").unwrap();
+    let out = rotorbed(&[
+        "modes",
+        "--rotor",
+        "rotors/overhung.toml",
+        "--speed-rpm",
+        "2950",
+        "--params",
+        params.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("`bearing.clearance` describes the paper's rotor"));
+}

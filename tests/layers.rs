@@ -6,16 +6,18 @@
 use std::path::Path;
 
 /// Layer of each module: a module may use modules of strictly lower layers.
-const LAYERS: [(&str, u32); 9] = [
+const LAYERS: [(&str, u32); 11] = [
     ("linear", 0),
     ("signal", 0),
     ("plot", 0),
     ("bands", 1),
-    ("full", 1),
-    ("reduction", 2),
-    ("codegen", 3),
-    ("study", 3),
-    ("cli", 4),
+    ("rotor", 1),
+    ("full", 2),
+    ("reduction", 3),
+    ("codegen", 4),
+    ("study", 4),
+    ("linear_model", 4),
+    ("cli", 5),
 ];
 
 fn layer(module: &str) -> u32 {

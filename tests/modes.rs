@@ -8,7 +8,7 @@ use rotorbed::full::FullShaft;
 use rotorbed::linear::{natural_frequencies_hz, Whirl};
 
 fn args(model: ModelKind, rpm: f64, supports: Option<f64>) -> Args {
-    Args { model, speed_rpm: rpm, supports, max_hz: 1500.0, params: None, json: false }
+    Args { model, speed_rpm: rpm, supports, max_hz: 1500.0, params: None, json: false, rotor: None }
 }
 
 /// On stiff supports at speed, each bending pair splits by gyroscopic
@@ -79,6 +79,7 @@ fn critical_speed_is_where_the_forward_mode_meets_1x() {
         max_hz: 300.0,
         params: None,
         json: false,
+        rotor: None,
         out: None,
     };
     let diagram = campbell::diagram(&a).unwrap();

@@ -23,11 +23,18 @@ pub fn shaft_elements() -> [ShaftElement; N_ELEMENTS] {
     core::array::from_fn(|e| ShaftElement::new(ELEMENT_LENGTH[e], ELEMENT_DIAMETER[e], Material::STEEL))
 }
 
-/// Adds `which` of every shaft element into the global shaft matrix through
+/// Adds `which` of every shaft element of Table 1 of the paper into the
+/// global shaft matrix through `add(row, col, value)` ([`assemble`]).
+pub fn assemble_shaft(which: ShaftMatrix, add: impl FnMut(usize, usize, f64)) {
+    assemble(&shaft_elements(), which, add)
+}
+
+/// Adds `which` of every element of `elements` (element `e` between nodes
+/// `e` and `e + 1`, 0-based) into the global shaft matrix through
 /// `add(row, col, value)`; rows and columns are full-model DOF indices
-/// (node `n` owns `4(n-1)..4n`).
-pub fn assemble_shaft(which: ShaftMatrix, mut add: impl FnMut(usize, usize, f64)) {
-    for (e, element) in shaft_elements().iter().enumerate() {
+/// (node `n` owns `4n..4n + 4`).
+pub fn assemble(elements: &[ShaftElement], which: ShaftMatrix, mut add: impl FnMut(usize, usize, f64)) {
+    for (e, element) in elements.iter().enumerate() {
         let local = match which {
             ShaftMatrix::Mass => element.mass(),
             ShaftMatrix::Stiffness => element.stiffness(),
@@ -45,10 +52,16 @@ pub fn assemble_shaft(which: ShaftMatrix, mut add: impl FnMut(usize, usize, f64)
     }
 }
 
-/// Nodal loads of the shaft's own weight, N, consistent with the elements'
-/// mass: `f = M · g_rigid` where `g_rigid` is a rigid translation of `-g` in
-/// `y` (so the load includes the consistent end moments of each element).
-pub fn shaft_weight(gravity: f64, mut add: impl FnMut(usize, f64)) {
+/// Nodal loads of the paper's shaft's own weight, N ([`weight`]).
+pub fn shaft_weight(gravity: f64, add: impl FnMut(usize, f64)) {
+    weight(&shaft_elements(), gravity, add)
+}
+
+/// Nodal loads of the weight of `elements`, N, consistent with the
+/// elements' mass: `f = M · g_rigid` where `g_rigid` is a rigid translation
+/// of `-g` in `y` (so the load includes the consistent end moments of each
+/// element).
+pub fn weight(elements: &[ShaftElement], gravity: f64, mut add: impl FnMut(usize, f64)) {
     let rigid_y = |dof: usize| if dof % DOF_PER_NODE == 1 { -gravity } else { 0.0 };
-    assemble_shaft(ShaftMatrix::Mass, |i, j, m| add(i, m * rigid_y(j)));
+    assemble(elements, ShaftMatrix::Mass, |i, j, m| add(i, m * rigid_y(j)));
 }

@@ -18,7 +18,8 @@
 //!
 //! ## Layout
 //! * [`geometry`]: the rotor of Table 1 of the paper, nodes, DOF map.
-//! * [`elements`]: the Timoshenko [`elements::ShaftElement`].
+//! * [`elements`]: the Timoshenko [`elements::ShaftElement`] (solid or
+//!   hollow, uniform or tapered) and the rigid [`elements::DiscElement`].
 //! * [`assembly`]: scatters element matrices into any global matrix.
 //! * [`forces`]: oil film, looseness, rub, unbalance, gravity.
 //! * [`stepper`]: the generic Newmark-β / Newton-Raphson integrator (the

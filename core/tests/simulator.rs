@@ -31,7 +31,7 @@ fn run_up_from_rest_to_10000_rpm_with_both_faults() {
     let p = *sim.parameters();
     let (duration, top, dt) = (10.0, 10000.0 * RPM, 1e-3);
     let mut worst_wall: f64 = 0.0;
-    let mut contacts = 0;
+    let (mut contacts, mut lifted) = (0, 0);
     let n = (duration / dt) as usize;
     for k in 1..=n {
         sim.step(dt, top * k as f64 / n as f64).unwrap_or_else(|e| panic!("step {k}: {e}"));
@@ -43,11 +43,19 @@ fn run_up_from_rest_to_10000_rpm_with_both_faults() {
             .all(|v| v.is_finite()));
         assert!((0.0..std::f64::consts::TAU).contains(&o.rotor_angle));
         contacts += o.rub_contact as u32;
+        lifted += (o.pedestal_y > 0.0) as u32;
         for e in eccentricities(&sim) {
             worst_wall = worst_wall.max((e - 1.0) * p.bearing.clearance);
         }
     }
-    println!("run-up: deepest wall penetration {worst_wall:.3e} m, {contacts} samples in rub contact");
+    println!(
+        "run-up: deepest wall penetration {worst_wall:.3e} m, {contacts} samples in rub contact, \
+         {lifted} with the pedestal lifted off its seat"
+    );
+    // Both faults act: the disc rubs and the loose pedestal lifts (with the
+    // rub or the looseness silently off, one of these counts would be 0).
+    assert!(contacts > 0, "the run-up never rubbed");
+    assert!(lifted > 0, "the pedestal never lifted off its seat");
     assert!(worst_wall < 1e3 / p.bearing.wall_stiffness, "journal {worst_wall} m into the wall");
     assert!((sim.state().speed - top).abs() < 1e-9);
     assert!((sim.state().time - duration).abs() < 1e-9);

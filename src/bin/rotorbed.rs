@@ -1,7 +1,7 @@
 //! `rotorbed`: the faulted-rotor test bed from the shell.
 
 use clap::{Parser, Subcommand};
-use rotorbed::cli::{campbell, modes, runup, simulate, sweep, validate};
+use rotorbed::cli::{campbell, modes, rotor, runup, simulate, sweep, validate};
 
 /// A dual-disc flexible rotor on two short journal bearings, with pedestal
 /// looseness and disc-casing rub: natural frequencies, Campbell diagram,
@@ -31,6 +31,9 @@ enum Command {
     Runup(runup::Args),
     /// Reduced core against the full-order model; non-zero exit on a miss.
     Validate(validate::Args),
+    /// Checks a rotor file, prints what it describes and its models' sizes,
+    /// and draws it (PNG).
+    Rotor(rotor::Args),
 }
 
 fn main() {
@@ -42,6 +45,7 @@ fn main() {
         Command::Sweep(a) => sweep::run(a),
         Command::Runup(a) => runup::run(a),
         Command::Validate(a) => validate::run(a),
+        Command::Rotor(a) => rotor::run(a),
     };
     if let Err(e) = result {
         eprintln!("rotorbed: {e}");

@@ -39,6 +39,9 @@ pub struct Args {
     /// instability) instead of the text.
     #[arg(long)]
     pub json: bool,
+    /// Rotor file (TOML, docs/rotor-file.md); without it the paper's rotor.
+    #[arg(long, value_name = "FILE.toml")]
+    pub rotor: Option<PathBuf>,
     /// Output folder: `campbell.png`, `damping.png`, `log_decrement.png`,
     /// `campbell.csv`, `critical_speeds.csv`. Without it nothing is written.
     #[arg(long)]
@@ -125,6 +128,7 @@ fn modes_at(args: &Args, rpm: f64) -> Result<Vec<WhirlingMode>, CliError> {
         max_hz: args.max_hz,
         params: args.params.clone(),
         json: false,
+        rotor: args.rotor.clone(),
     })
 }
 

@@ -11,6 +11,7 @@ macro_rules! say {
 pub mod campbell;
 pub mod modes;
 pub mod report;
+pub mod rotor;
 pub mod runup;
 pub mod simulate;
 pub mod sweep;
@@ -165,6 +166,34 @@ pub fn load_parameters(path: Option<&Path>) -> Result<Parameters, CliError> {
             parameters_from_toml(&text, Parameters::default())
         }
     }
+}
+
+/// The run's parameters for a rotor read from a file: the parameter file
+/// may set what is not the rotor's (gravity, the initial speed, the
+/// solver); a parameter that describes the paper's rotor (a bearing, the
+/// rub, the pedestal, the unbalance, the Rayleigh ratios) is refused, since
+/// the rotor file holds that rotor's own.
+pub fn rotor_run_parameters(path: Option<&Path>) -> Result<Parameters, CliError> {
+    let p = load_parameters(path)?;
+    let d = Parameters::default();
+    let run = |name: &str| name == "gravity" || name == "initial_speed" || name.starts_with("solver.");
+    for r in REAL_PARAMETERS.iter().filter(|r| !run(r.name)) {
+        if (r.get)(&p).to_bits() != (r.get)(&d).to_bits() {
+            return Err(format!(
+                "parameter `{}` describes the paper's rotor: with --rotor, set it in the rotor file (docs/rotor-file.md)",
+                r.name
+            ));
+        }
+    }
+    for b in BOOLEAN_PARAMETERS.iter() {
+        if (b.get)(&p) != (b.get)(&d) {
+            return Err(format!(
+                "parameter `{}` describes the paper's rotor: with --rotor, set it in the rotor file",
+                b.name
+            ));
+        }
+    }
+    Ok(p)
 }
 
 /// Either model behind one interface.

@@ -8,10 +8,12 @@ use nalgebra::DMatrix;
 use rotorbed_core::params::RPM;
 use rotorbed_core::Simulator;
 
-use super::{load_parameters, with_big_stack, CliError, Faults, ModelKind};
+use super::{load_parameters, rotor_run_parameters, with_big_stack, CliError, Faults, ModelKind};
 use crate::full::{FullShaft, FullSimulator};
 use crate::linear::{whirling_modes, WhirlingMode};
+use crate::linear_model::{LinearModel, Order};
 use crate::reduction::{Reduction, N_MODES};
+use crate::rotor::Rotor;
 use crate::study::{LinearRotor, OSCILLATORY_DAMPING_RATIO};
 
 /// Options of `rotorbed modes`.
@@ -38,6 +40,11 @@ pub struct Args {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Rotor file (TOML, docs/rotor-file.md); without it the paper's rotor
+    /// of the core. With it, `--params` may set `gravity` only: the rotor's
+    /// own values are in its file.
+    #[arg(long, value_name = "FILE.toml")]
+    pub rotor: Option<PathBuf>,
 }
 
 /// The modes the arguments ask for, ascending in frequency.
@@ -49,6 +56,22 @@ pub fn compute(args: &Args) -> Result<Vec<WhirlingMode>, CliError> {
         return Err(format!("--max-hz {} must be a positive number", args.max_hz));
     }
     let speed = args.speed_rpm * RPM;
+    if let Some(path) = &args.rotor {
+        let rotor = Rotor::from_file(path).map_err(|e| e.to_string())?;
+        let order = match args.model {
+            ModelKind::Full => Order::Full,
+            ModelKind::Reduced => Order::Reduced,
+        };
+        let model = LinearModel::new(&rotor, order);
+        let matrices = match args.supports {
+            Some(k) if !(k.is_finite() && k > 0.0) => {
+                return Err(format!("--supports {k} must be a positive stiffness in N/m"))
+            }
+            Some(k) => model.on_supports(k),
+            None => model.linearized(speed, rotor_run_parameters(args.params.as_deref())?.gravity)?,
+        };
+        return Ok(model.modes(&matrices, speed, args.max_hz, OSCILLATORY_DAMPING_RATIO));
+    }
     if let Some(k) = args.supports {
         if !(k.is_finite() && k > 0.0) {
             return Err(format!("--supports {k} must be a positive stiffness in N/m"));

@@ -1,0 +1,418 @@
+//! A rotor as a file: the description of any rotor of rotorbed's class
+//! (a flexible axisymmetric Timoshenko shaft with rigid discs, on two or
+//! more journal or linear bearings, each on the ground or on a pedestal
+//! that may be loose, with rub at any node), read from TOML
+//! (docs/rotor-file.md is the schema, field by field), checked, and drawn.
+//!
+//! * [`Rotor`]: the checked description, SI units, nodes numbered from 0
+//!   inside (a file numbers them from its `rotor.first_node`);
+//! * `parse`: the file's tables into a [`Rotor`], every value checked, an
+//!   error naming the file, line, element and field;
+//! * `read`: the TOML reader that keeps every key's position;
+//! * `draw`: the rotor to scale as a PNG, as rotordynamics tools draw it.
+//!
+//! The paper's rotor is `rotors/paper.toml`, [`Rotor::paper`].
+
+mod draw;
+mod error;
+mod parse;
+mod read;
+
+use std::path::Path;
+
+pub use draw::draw;
+pub use error::RotorFileError;
+use rotorbed_core::elements::{DiscElement, Material, ShaftElement};
+use rotorbed_core::params::BearingParameters;
+
+/// The text of `rotors/paper.toml`, the paper's rotor, built in.
+pub const PAPER_TOML: &str = include_str!("../../rotors/paper.toml");
+
+/// A named material.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NamedMaterial {
+    /// Its name in the file.
+    pub name: String,
+    /// ρ, E, ν.
+    pub material: Material,
+}
+
+/// One shaft element, between nodes `i` and `i + 1` (0-based, `i` its index).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Element {
+    /// Length, m.
+    pub length: f64,
+    /// Outer diameter at the left and right end, m.
+    pub outer: [f64; 2],
+    /// Inner diameter at the left and right end, m (0: solid).
+    pub inner: [f64; 2],
+    /// Index into [`Rotor::materials`].
+    pub material: usize,
+    /// The file's tag, if any.
+    pub tag: Option<String>,
+}
+
+impl Element {
+    /// The Timoshenko element (solid and uniform: exactly the paper's element).
+    pub fn shaft_element(&self, materials: &[NamedMaterial]) -> ShaftElement {
+        let material = materials[self.material].material;
+        if self.inner == [0.0, 0.0] && self.outer[0] == self.outer[1] {
+            ShaftElement::new(self.length, self.outer[0], material)
+        } else {
+            ShaftElement::tapered(self.length, self.outer, self.inner, material)
+        }
+    }
+}
+
+/// A rigid disc at a node.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Disc {
+    /// Its name.
+    pub name: String,
+    /// Node (0-based).
+    pub node: usize,
+    /// Mass and inertias.
+    pub element: DiscElement,
+}
+
+/// The linear coefficients of a bearing at one speed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Coefficients {
+    /// Speed, rad/s.
+    pub speed: f64,
+    /// Stiffness `[[kxx, kxy], [kyx, kyy]]`, N/m: the force is `−K u − C u̇`.
+    pub stiffness: [[f64; 2]; 2],
+    /// Damping `[[cxx, cxy], [cyx, cyy]]`, N·s/m.
+    pub damping: [[f64; 2]; 2],
+}
+
+/// How a bearing's coefficients vary between the speeds of its table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interpolation {
+    /// Linear between the speeds, held beyond the ends.
+    Linear,
+}
+
+/// What a bearing's film or support does.
+#[derive(Clone, Debug, PartialEq)]
+pub enum BearingLaw {
+    /// The short-bearing oil film with its wall (paper eqs. (10)–(12)).
+    Film(BearingParameters),
+    /// Linear coefficients, constant or against speed (ascending).
+    Linear {
+        /// One entry for constant coefficients.
+        table: Vec<Coefficients>,
+        /// Between the entries.
+        interpolation: Interpolation,
+    },
+}
+
+impl BearingLaw {
+    /// The linear coefficients at `speed` (rad/s): linear interpolation
+    /// between the table's speeds, the end values held beyond them.
+    /// `None` for a film (its coefficients come from linearising it).
+    pub fn coefficients_at(&self, speed: f64) -> Option<Coefficients> {
+        let BearingLaw::Linear { table, .. } = self else { return None };
+        let (first, last) = (table[0], table[table.len() - 1]);
+        if speed <= first.speed {
+            return Some(Coefficients { speed, ..first });
+        }
+        if speed >= last.speed {
+            return Some(Coefficients { speed, ..last });
+        }
+        let k = table.windows(2).position(|w| speed <= w[1].speed).expect("speed within the table");
+        let (a, b) = (table[k], table[k + 1]);
+        let t = (speed - a.speed) / (b.speed - a.speed);
+        let mix = |x: [[f64; 2]; 2], y: [[f64; 2]; 2]| {
+            std::array::from_fn(|i| std::array::from_fn(|j| x[i][j] + t * (y[i][j] - x[i][j])))
+        };
+        Some(Coefficients { speed, stiffness: mix(a.stiffness, b.stiffness), damping: mix(a.damping, b.damping) })
+    }
+}
+
+/// A bearing at a shaft node.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bearing {
+    /// Its name.
+    pub name: String,
+    /// Journal node (0-based).
+    pub node: usize,
+    /// Film or linear coefficients.
+    pub law: BearingLaw,
+    /// The pedestal its housing sits on (index into [`Rotor::pedestals`]),
+    /// or `None`: a rigid housing on the ground.
+    pub pedestal: Option<usize>,
+}
+
+/// The looseness law of a pedestal's vertical support (paper eqs. (1)–(2)):
+/// the foundation's stiffness below the seat and above the gap, the sound
+/// bolts' within it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Looseness {
+    /// Whether the bolt is loose (else the pedestal stands on its linear
+    /// support alone).
+    pub enabled: bool,
+    /// Stiffness of the sound bolts k_f2, N/m.
+    pub bolt_stiffness: f64,
+    /// Gap of the loose bolt δ, m.
+    pub gap: f64,
+}
+
+/// A bearing pedestal: a mass on springs and dampers to the foundation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pedestal {
+    /// Its name.
+    pub name: String,
+    /// Mass, kg.
+    pub mass: f64,
+    /// Support stiffness in x and y, N/m (in y the foundation k_f3 of the
+    /// looseness law when loose).
+    pub stiffness: [f64; 2],
+    /// Damping in x and y, N·s/m.
+    pub damping: [f64; 2],
+    /// The vertical support's looseness, if it has one.
+    pub looseness: Option<Looseness>,
+}
+
+/// Where a casing is centred.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CasingCentre {
+    /// On the node's static equilibrium with faults off at this speed, rad/s.
+    Auto {
+        /// rad/s.
+        reference_speed: f64,
+    },
+    /// At `[x, y]`, m.
+    Fixed([f64; 2]),
+}
+
+/// A rub point: a casing around a node.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rub {
+    /// Its name.
+    pub name: String,
+    /// Node (0-based).
+    pub node: usize,
+    /// Whether the casing is there.
+    pub enabled: bool,
+    /// Radial clearance c_r, m.
+    pub clearance: f64,
+    /// Contact stiffness k_r, N/m.
+    pub stiffness: f64,
+    /// Friction coefficient f.
+    pub friction: f64,
+    /// Contact radius (the friction's lever arm and surface speed), m.
+    pub radius: f64,
+    /// Penetration tolerance ζ, m: `∞` is the compliant casing (paper eq. (5)).
+    pub tolerance: f64,
+    /// Casing centre.
+    pub centre: CasingCentre,
+}
+
+/// An unbalance at a node.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Unbalance {
+    /// Node (0-based).
+    pub node: usize,
+    /// Magnitude m·e, kg·m.
+    pub magnitude: f64,
+    /// Phase from the rotor's reference line, rad.
+    pub phase: f64,
+}
+
+/// What a probe reads.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ProbeAt {
+    /// The mean of these shaft nodes (0-based).
+    Nodes(Vec<usize>),
+    /// A pedestal (index into [`Rotor::pedestals`]).
+    Pedestal(usize),
+}
+
+/// A displacement probe: an output per direction (`NAME.x`, `NAME.y`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Probe {
+    /// Its name.
+    pub name: String,
+    /// Where it reads.
+    pub at: ProbeAt,
+    /// Which of x, y it reads.
+    pub directions: [bool; 2],
+}
+
+/// The shaft's damping `C = α M + β K` (paper eqs. (8)–(9)).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Damping {
+    /// Ratios ξ₁, ξ₂ at the shaft's first two bending modes on isotropic
+    /// springs of `support_stiffness` N/m at every bearing, at rest.
+    Rayleigh {
+        /// `[ξ₁, ξ₂]`.
+        xi: [f64; 2],
+        /// N/m.
+        support_stiffness: f64,
+    },
+    /// α (1/s) and β (s) given.
+    Coefficients {
+        /// 1/s.
+        alpha: f64,
+        /// s.
+        beta: f64,
+    },
+}
+
+/// How many interior modes the reduction keeps.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ReductionChoice {
+    /// This many (even: x/y twins).
+    Modes(usize),
+    /// Every fixed-interface mode up to this frequency, Hz.
+    MaxFrequency(f64),
+}
+
+/// A rotor, checked: every index valid, every value in range.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rotor {
+    /// Short name.
+    pub name: String,
+    /// One line.
+    pub description: String,
+    /// Where the design comes from.
+    pub source: String,
+    /// The file's number of node 0 (1 for the paper's numbering, 0 for ROSS's).
+    pub first_node: usize,
+    /// Materials.
+    pub materials: Vec<NamedMaterial>,
+    /// Shaft elements from the left end.
+    pub elements: Vec<Element>,
+    /// Rigid discs.
+    pub discs: Vec<Disc>,
+    /// Pedestals.
+    pub pedestals: Vec<Pedestal>,
+    /// Bearings (at least two).
+    pub bearings: Vec<Bearing>,
+    /// Rub points.
+    pub rubs: Vec<Rub>,
+    /// Unbalances.
+    pub unbalances: Vec<Unbalance>,
+    /// Probes.
+    pub probes: Vec<Probe>,
+    /// Shaft damping.
+    pub damping: Damping,
+    /// The reduction's choice.
+    pub reduction: ReductionChoice,
+}
+
+impl Rotor {
+    /// Reads and checks the rotor file at `path`.
+    pub fn from_file(path: &Path) -> Result<Self, RotorFileError> {
+        let name = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| RotorFileError {
+            file: name.clone(),
+            line: None,
+            element: None,
+            field: None,
+            message: format!("cannot be read: {e}"),
+        })?;
+        Self::from_toml(&text, &name)
+    }
+
+    /// Reads and checks a rotor file's text; `file` names it in errors.
+    pub fn from_toml(text: &str, file: &str) -> Result<Self, RotorFileError> {
+        parse::rotor(read::Source { name: file, text })
+    }
+
+    /// The paper's rotor (`rotors/paper.toml`, built in).
+    pub fn paper() -> Self {
+        Self::from_toml(PAPER_TOML, "rotors/paper.toml").expect("rotors/paper.toml is a valid rotor file")
+    }
+
+    /// Number of shaft nodes.
+    pub fn n_nodes(&self) -> usize {
+        self.elements.len() + 1
+    }
+
+    /// The file's number of node `i` (0-based).
+    pub fn node_number(&self, i: usize) -> usize {
+        i + self.first_node
+    }
+
+    /// Axial position of every node, m (node 0 at z = 0).
+    pub fn node_positions(&self) -> Vec<f64> {
+        let mut z = vec![0.0];
+        for e in &self.elements {
+            z.push(z[z.len() - 1] + e.length);
+        }
+        z
+    }
+
+    /// Outer radius of the shaft at node `i`: the larger of its elements'
+    /// ends there, m.
+    pub fn radius_at(&self, i: usize) -> f64 {
+        let left = i.checked_sub(1).map(|e| self.elements[e].outer[1]);
+        let right = self.elements.get(i).map(|e| e.outer[0]);
+        left.into_iter().chain(right).fold(0.0, f64::max) / 2.0
+    }
+
+    /// The Timoshenko elements, from the left end.
+    pub fn shaft_elements(&self) -> Vec<ShaftElement> {
+        self.elements.iter().map(|e| e.shaft_element(&self.materials)).collect()
+    }
+
+    /// Mass of the shaft and the discs, kg (the pedestals apart).
+    pub fn rotor_mass(&self) -> f64 {
+        let shaft: f64 = self.shaft_elements().iter().map(ShaftElement::mass_total).sum();
+        shaft + self.discs.iter().map(|d| d.element.mass).sum::<f64>()
+    }
+
+    /// The nodes a nonlinear force acts on, in the order bearings (films
+    /// and linear: a linear bearing may be anisotropic or cross-coupled, so
+    /// it acts outside the isotropic shaft), then rubs, each node once.
+    pub fn nonlinear_nodes(&self) -> Vec<usize> {
+        let mut nodes = Vec::new();
+        for n in self.bearings.iter().map(|b| b.node).chain(self.rubs.iter().map(|r| r.node)) {
+            if !nodes.contains(&n) {
+                nodes.push(n);
+            }
+        }
+        nodes
+    }
+
+    /// Coordinates of the full-order model: 4 a shaft node, 2 a pedestal.
+    pub fn full_order_coordinates(&self) -> usize {
+        4 * self.n_nodes() + 2 * self.pedestals.len()
+    }
+
+    /// Coordinates the nonlinear forces act on: x and y of each nonlinear
+    /// node and of each pedestal.
+    pub fn nonlinear_coordinates(&self) -> usize {
+        2 * (self.nonlinear_nodes().len() + self.pedestals.len())
+    }
+
+    /// Pairs of fixed-interface modes the reduction can keep: in each plane
+    /// the interior has a rotation of every node and a translation of every
+    /// node off the boundary ([`Self::boundary_nodes`]), one mode each.
+    pub fn interior_mode_pairs(&self) -> usize {
+        2 * self.n_nodes() - self.boundary_nodes().len()
+    }
+
+    /// The shaft nodes the reduction keeps physical (Craig-Bampton's
+    /// boundary): the nonlinear nodes, then every other node a disc,
+    /// unbalance or probe names, each once.
+    pub fn boundary_nodes(&self) -> Vec<usize> {
+        let mut nodes = self.nonlinear_nodes();
+        let probed = self.probes.iter().flat_map(|p| match &p.at {
+            ProbeAt::Nodes(n) => n.clone(),
+            ProbeAt::Pedestal(_) => Vec::new(),
+        });
+        let others = self.discs.iter().map(|d| d.node).chain(self.unbalances.iter().map(|u| u.node)).chain(probed);
+        for n in others {
+            if !nodes.contains(&n) {
+                nodes.push(n);
+            }
+        }
+        nodes
+    }
+}
+
+#[cfg(test)]
+mod tests;
