@@ -167,6 +167,7 @@ impl FullShaft {
             gyroscopic: nalgebra::SMatrix::zeros(),
             weight_per_g: nalgebra::SVector::zeros(),
             rayleigh_omega: self.rayleigh_omega(),
+            polar_inertia: rotorbed_core::forces::drive_torque::SHAFT_POLAR_INERTIA,
             disc1: [pos(shaft_dof(7, NodeDof::X)), pos(shaft_dof(8, NodeDof::X))],
             disc2: [pos(shaft_dof(18, NodeDof::X)), pos(shaft_dof(19, NodeDof::X))],
         });

@@ -38,6 +38,7 @@ pub mod cases;
 pub mod elements;
 pub mod forces;
 pub mod geometry;
+pub mod layout;
 pub mod linalg;
 pub mod params;
 pub mod reduced;
@@ -45,6 +46,7 @@ pub mod simulator;
 pub mod state;
 pub mod stepper;
 
+pub use layout::Layout;
 pub use params::{ParamError, Parameters};
-pub use simulator::{Outputs, Reference, RotorModel, Simulator, StepError};
+pub use simulator::{Outputs, Readings, Reference, RotorModel, Simulator, StepError};
 pub use state::State;

@@ -272,6 +272,7 @@ fn build_error(e: &BuildError) -> (&'static str, u64) {
         BuildError::Parameter(p) => (p.name, p.value.to_bits()),
         BuildError::NoEquilibrium(speed) => ("no static equilibrium at speed (bits)", speed.to_bits()),
         BuildError::SingularMass => ("singular mass matrix", 0),
+        BuildError::Layout => ("layout does not fit the model's sizes", 0),
         BuildError::NotFinite(speed) => ("start not finite at speed (bits)", speed.to_bits()),
     }
 }

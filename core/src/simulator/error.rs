@@ -48,6 +48,9 @@ pub enum BuildError {
     NoEquilibrium(f64),
     /// The mass matrix is singular.
     SingularMass,
+    /// The layout does not fit the model's sizes (`N = 2(H + Q)`,
+    /// `NL = 2(P + Q)`) or the layout's capacities.
+    Layout,
     /// The initial state (the static equilibrium at this speed, rad/s) or
     /// its drive torque is not finite: parameters far outside the physical
     /// (a pedestal mass of 5e-324 kg, an unbalance of 1e308 kg·m).
@@ -65,6 +68,9 @@ impl fmt::Display for BuildError {
                  looseness parameters)"
             ),
             BuildError::SingularMass => write!(f, "the mass matrix is singular"),
+            BuildError::Layout => {
+                write!(f, "the rotor's layout (its bearings, rubs and pedestals) does not fit the model's sizes")
+            }
             BuildError::NotFinite(w) => write!(
                 f,
                 "the initial state (the static equilibrium at {w} rad/s) or its drive torque is not finite with these \

@@ -1,10 +1,15 @@
 //! The force laws that the parameters describe.
 
+use heapless::Vec;
+
+use super::RotorModel;
 use crate::forces::looseness::Looseness;
 use crate::forces::oil_film::ShortBearing;
 use crate::forces::rub::Rub;
 use crate::geometry::DISC_RADIUS;
-use crate::params::{BearingParameters, LoosenessParameters, RubParameters};
+use crate::layout::{Bearing, BearingLaw, CasingCentre, Layout, Pedestal, Probe, RubSite, Unbalance};
+use crate::params::{BearingParameters, LoosenessParameters, Parameters, RubParameters};
+use crate::reduced::{LEFT_JOURNAL, PEDESTAL, RIGHT_JOURNAL};
 
 impl From<&BearingParameters> for ShortBearing {
     fn from(b: &BearingParameters) -> Self {
@@ -32,6 +37,70 @@ impl From<&LoosenessParameters> for Looseness {
 impl From<&RubParameters> for Rub {
     fn from(r: &RubParameters) -> Self {
         Self { clearance: r.clearance, stiffness: r.stiffness, friction: r.friction, disc_radius: DISC_RADIUS }
+    }
+}
+
+impl Layout {
+    /// The paper rotor's layout with the values of `p`, on the shaft
+    /// `rotor` (the core's reduction or the full-order model, whose disc
+    /// coordinates differ): both journals' films, the right one on the
+    /// pedestal with its looseness, the rub at node 19 (disc 2's radius),
+    /// half of each disc's unbalance on each of its two nodes, and the
+    /// probes of [`crate::Outputs`] (discs 1 and 2, both journals, the
+    /// pedestal).
+    #[cold] // once per build; out of line, its temporaries out of callers' frames
+    #[inline(never)]
+    pub fn paper<const H: usize>(p: &Parameters, rotor: &RotorModel<H>) -> Self {
+        let film = BearingLaw::Film(ShortBearing::from(&p.bearing));
+        let l = &p.looseness;
+        let pedestal = Pedestal {
+            mass: p.pedestal.mass,
+            damping: [p.pedestal.damping; 2],
+            stiffness_x: l.foundation_stiffness,
+            support: Looseness {
+                foundation_stiffness: l.foundation_stiffness,
+                bolt_stiffness: l.bolt_stiffness,
+                gap: l.gap,
+            },
+            loose: l.enabled,
+        };
+        let centre = if p.rub.casing_auto {
+            CasingCentre::Auto(p.rub.casing_reference_speed)
+        } else {
+            CasingCentre::Fixed(p.rub.casing_centre)
+        };
+        let [a, b] = rotor.disc1;
+        let [c, d] = rotor.disc2;
+        let byte = |i: usize| i as u8;
+        let probe = |coordinates: &[usize]| Probe { coordinates: coordinates.iter().map(|&i| byte(i)).collect() };
+        Self {
+            nonlinear_pairs: 3,
+            bearings: Vec::from_slice(&[
+                Bearing { journal: 0, pedestal: None, law: film },
+                Bearing { journal: 1, pedestal: Some(0), law: film },
+            ])
+            .expect("two bearings"),
+            coefficients: Vec::new(),
+            pedestals: Vec::from_slice(&[pedestal]).expect("one pedestal"),
+            rubs: Vec::from_slice(&[RubSite { pair: 2, rub: Rub::from(&p.rub), enabled: p.rub.enabled, centre }])
+                .expect("one rub"),
+            rub_tolerance: p.rub.tolerance,
+            unbalances: Vec::from_slice(&[Unbalance {
+                magnitude: 0.5 * p.unbalance,
+                phase: [1.0, 0.0],
+                coordinates: [a, b, c, d].iter().map(|&i| byte(i)).collect(),
+            }])
+            .expect("one group"),
+            probes: [
+                probe(&rotor.disc1),
+                probe(&rotor.disc2),
+                probe(&[LEFT_JOURNAL]),
+                probe(&[RIGHT_JOURNAL]),
+                probe(&[PEDESTAL]),
+            ]
+            .into_iter()
+            .collect(),
+        }
     }
 }
 

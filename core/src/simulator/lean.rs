@@ -23,7 +23,7 @@
 //!
 //! exact for every speed and angular acceleration: a run-up costs what a
 //! constant speed does, and nothing depends on the history of the speed
-//! (a restored state continues bit for bit). The pedestal's pair is
+//! (a restored state continues bit for bit). Each pedestal's pair is
 //! uncoupled in `J` (a diagonal).
 //!
 //! ## The right-hand side in the eigen-coordinates
@@ -46,23 +46,21 @@
 //!    nonlinear forces `F`;
 //! 4. `z = V D (e + V_Pᵀ F)` and Newmark's velocity and acceleration.
 
-use nalgebra::SVector;
+use nalgebra::{SMatrix, SVector};
 
 use super::load::nonlinear;
-use super::model::Model;
-use super::pairs::{self, C, NL_PAIRS, PEDESTAL_PAIR};
+use super::model::{rotate, Model};
+use super::pairs::{Pairs, C};
 use super::{Engine, InternalStep};
+use crate::forces::unbalance::unbalance_force_along;
+use crate::layout::{MAX_PEDESTALS, MAX_UNBALANCES};
 use crate::linalg::Pencil;
-use crate::reduced::N_NONLINEAR;
 use crate::stepper::{Condensed, Kinematics, NewmarkError, NewtonWork, StepStats};
-
-type NlMatrix = nalgebra::SMatrix<f64, N_NONLINEAR, N_NONLINEAR>;
-type NlVector = SVector<f64, N_NONLINEAR>;
 
 /// The step operator of one step length `h`, and its speed-dependent
 /// diagonal and compliance for one `s`.
 #[derive(Clone, Copy, Debug)]
-struct Operator<const H: usize> {
+struct Operator<const H: usize, const NL: usize> {
     /// Bits of the `h` it was built for.
     h: u64,
     /// Newmark's `a₀ … a₅` for `h`.
@@ -77,19 +75,19 @@ struct Operator<const H: usize> {
     damping: [f64; 2],
     /// `g Vᵀw`: the shaft's weight in the eigen-coordinates, N.
     weight: [f64; H],
-    /// `Vᵀ` of unit forces on the four disc nodes (half the unbalance on each).
-    unbalance: [f64; H],
-    /// The pedestal's (diagonal) step operator, x and y, N/m.
-    pedestal: [f64; 2],
+    /// `Vᵀ` of unit forces on each group of unbalances' nodes.
+    unbalance: [[f64; H]; MAX_UNBALANCES],
+    /// Each pedestal's (diagonal) step operator, x and y, N/m.
+    pedestal: [[f64; 2]; MAX_PEDESTALS],
     /// Bits of the `s` that `d` and `compliance` are for.
     s: u64,
     /// `D(s)`.
     d: [C; H],
     /// `S = PᵀJ⁻¹P`, m/N.
-    compliance: NlMatrix,
+    compliance: SMatrix<f64, NL, NL>,
 }
 
-impl<const H: usize> Operator<H> {
+impl<const H: usize, const NL: usize> Operator<H, NL> {
     /// No operator yet (`h` is no step length).
     const EMPTY: Self = Self {
         h: f64::NAN.to_bits(),
@@ -99,11 +97,11 @@ impl<const H: usize> Operator<H> {
         va: [[0.0; H]; H],
         damping: [0.0; 2],
         weight: [0.0; H],
-        unbalance: [0.0; H],
-        pedestal: [0.0; 2],
+        unbalance: [[0.0; H]; MAX_UNBALANCES],
+        pedestal: [[0.0; 2]; MAX_PEDESTALS],
         s: f64::NAN.to_bits(),
         d: [C::ZERO; H],
-        compliance: NlMatrix::from_array_storage(nalgebra::ArrayStorage([[0.0; N_NONLINEAR]; N_NONLINEAR])),
+        compliance: SMatrix::from_array_storage(nalgebra::ArrayStorage([[0.0; NL]; NL])),
     };
 
     /// Makes this the operator of step length `h`, in place.
@@ -130,21 +128,26 @@ impl<const H: usize> Operator<H> {
             self.vm[kk] = super::model::mul(m, v);
             self.va[kk] = core::array::from_fn(|j| (0..H).map(|i| v[i] * a[j][i]).sum());
             self.weight[kk] = g * (0..H).map(|i| v[i] * model.rotor.weight_per_g[i]).sum::<f64>();
-            self.unbalance[kk] = model.disc_nodes.iter().map(|&n| v[pairs::shaft_pair(n / 2)]).sum();
+            for (u, group) in self.unbalance.iter_mut().zip(&model.layout.unbalances) {
+                u[kk] = group.coordinates.iter().map(|&n| v[model.pairs.shaft(n as usize / 2)]).sum();
+            }
         }
         self.damping = [alpha - beta * cm / ck, beta / ck];
-        let p = &model.pedestal;
-        let pedestal = p.stiffness.map(|k| a0 * p.mass + a1 * p.damping + k);
-        if !pedestal.iter().all(|j| *j > 0.0 && j.is_finite()) {
-            return Err(NewmarkError::SingularOperator);
+        for (j, p) in model.layout.pedestals.iter().enumerate() {
+            let stiffness = [p.stiffness_x, 0.0];
+            let pedestal: [f64; 2] = core::array::from_fn(|c| a0 * p.mass + a1 * p.damping[c] + stiffness[c]);
+            if !pedestal.iter().all(|j| *j > 0.0 && j.is_finite()) {
+                return Err(NewmarkError::SingularOperator);
+            }
+            self.pedestal[j] = pedestal;
         }
-        (self.coefficients, self.pedestal, self.h) = (coefficients, pedestal, h.to_bits());
+        (self.coefficients, self.h) = (coefficients, h.to_bits());
         Ok(())
     }
 
-    /// `D(s)` and `S(s)`.
+    /// `D(s)` and `S(s)` for the nonlinear shaft pairs and pedestals of `pairs`.
     #[inline(never)]
-    fn set_speed(&mut self, s: f64) {
+    fn set_speed(&mut self, s: f64, pairs: Pairs) {
         if s.to_bits() == self.s {
             return;
         }
@@ -156,9 +159,9 @@ impl<const H: usize> Operator<H> {
             let n = 1.0 / (1.0 + t * t);
             *d = C::new(n, t * n);
         }
-        let mut compliance = NlMatrix::zeros();
-        for a in 0..NL_PAIRS {
-            for b in a..NL_PAIRS {
+        let mut compliance = SMatrix::<f64, NL, NL>::zeros();
+        for a in 0..pairs.p {
+            for b in a..pairs.p {
                 let mut sab = C::ZERO;
                 for (v, d) in vt.iter().zip(&self.d) {
                     sab = sab.add(d.scale(v[a] * v[b]));
@@ -174,9 +177,11 @@ impl<const H: usize> Operator<H> {
                 }
             }
         }
-        let q = 2 * PEDESTAL_PAIR;
-        compliance[(q, q)] = 1.0 / self.pedestal[0];
-        compliance[(q + 1, q + 1)] = 1.0 / self.pedestal[1];
+        for j in 0..pairs.q {
+            let q = pairs.pedestal(j);
+            compliance[(q, q)] = 1.0 / self.pedestal[j][0];
+            compliance[(q + 1, q + 1)] = 1.0 / self.pedestal[j][1];
+        }
         self.compliance = compliance;
     }
 }
@@ -184,13 +189,13 @@ impl<const H: usize> Operator<H> {
 /// The simulator's stepping algorithm, with its operator cached for the
 /// last step length and speed (a pure function of them and the parameters).
 #[derive(Clone, Debug)]
-pub(crate) struct Lean<const H: usize> {
-    operator: Operator<H>,
+pub(crate) struct Lean<const H: usize, const NL: usize> {
+    operator: Operator<H, NL>,
     /// The Newton iteration's scratch (no state: written before read).
-    work: NewtonWork<N_NONLINEAR>,
+    work: NewtonWork<NL>,
 }
 
-impl<const H: usize> Lean<H> {
+impl<const H: usize, const NL: usize> Lean<H, NL> {
     /// No operator built yet.
     pub(crate) const NEW: Self = Self { operator: Operator::EMPTY, work: NewtonWork::NEW };
 
@@ -201,7 +206,7 @@ impl<const H: usize> Lean<H> {
     }
 }
 
-impl<const N: usize, const H: usize> Engine<N, H> for Lean<H> {
+impl<const N: usize, const H: usize, const NL: usize> Engine<N, H, NL> for Lean<H, NL> {
     #[inline(never)]
     fn advance(
         &mut self,
@@ -216,13 +221,14 @@ impl<const N: usize, const H: usize> Engine<N, H> for Lean<H> {
             op.prepare(model, h)?;
         }
         let [a0, a1, a2, a3, a4, a5] = op.coefficients;
-        op.set_speed(a1 * speed + accel);
+        let pairs = Pairs::of::<N, H, NL>();
+        op.set_speed(a1 * speed + accel, pairs);
 
         // 1. e = (VᵀM_h)(x + α'y) + (β/c_K − iΩΛ)(VᵀA)y + Vᵀ F_ext, with
         //    Newmark's x = a₀z + a₂ż + a₃z̈, y = a₁z + a₄ż + a₅z̈.
         let [alpha, beta] = op.damping;
         let combine = |i: usize, c: [f64; 3]| {
-            let p = 2 * pairs::model_pair(i);
+            let p = 2 * pairs.model(i);
             let at = |o: usize| c[0] * k.displacement[p + o] + c[1] * k.velocity[p + o] + c[2] * k.acceleration[p + o];
             C::new(at(0), at(1))
         };
@@ -231,8 +237,12 @@ impl<const N: usize, const H: usize> Engine<N, H> for Lean<H> {
             y[i] = combine(i, [a1, a4, a5]);
             xm[i] = combine(i, [a0, a2, a3]).add(y[i].scale(alpha));
         }
-        let q = 2 * PEDESTAL_PAIR;
-        let [ux, uy] = model.unbalance(direction, speed, accel);
+        // Each group's unbalance force (half a disc's, on each of its nodes).
+        let mut unbalance = [[0.0; 2]; MAX_UNBALANCES];
+        for (u, group) in unbalance.iter_mut().zip(&model.layout.unbalances) {
+            *u = unbalance_force_along(group.magnitude, rotate(direction, group.phase), speed, accel);
+        }
+        let groups = model.layout.unbalances.len();
         let vt = &op.pencil.vt;
         let mut eigen = [C::ZERO; H];
         for (kk, e) in eigen.iter_mut().enumerate() {
@@ -241,33 +251,44 @@ impl<const N: usize, const H: usize> Engine<N, H> for Lean<H> {
                 em = em.add(xm[j].scale(op.vm[kk][j]));
                 ea = ea.add(y[j].scale(op.va[kk][j]));
             }
-            let force = C::new(op.unbalance[kk] * ux, op.weight[kk] + op.unbalance[kk] * uy);
+            let mut force = C::new(0.0, op.weight[kk]);
+            if groups > 0 {
+                let (u, [ux, uy]) = (op.unbalance[0][kk], unbalance[0]);
+                force = C::new(u * ux, op.weight[kk] + u * uy);
+                for g in 1..groups {
+                    let (u, [ux, uy]) = (op.unbalance[g][kk], unbalance[g]);
+                    force = C::new(force.re + u * ux, force.im + u * uy);
+                }
+            }
             *e = em.add(ea.mul(C::new(beta, -speed * op.pencil.lambda[kk]))).add(force);
         }
         // 2. The linear positions of the nonlinear coordinates: q₀ = V_P D e
         //    on the shaft, the pedestal's own.
-        let mut linear = NlVector::zeros();
+        let mut linear = SVector::<f64, NL>::zeros();
         for (kk, e) in eigen.iter().enumerate() {
             let eta = op.d[kk].mul(*e);
-            for a in 0..NL_PAIRS {
+            for a in 0..pairs.p {
                 linear[2 * a] += vt[kk][a] * eta.re;
                 linear[2 * a + 1] += vt[kk][a] * eta.im;
             }
         }
-        // The pedestal: mass, damper, weight (its support is in J).
-        let (ped, weight) = (&model.pedestal, model.pedestal_weight());
-        let bp: [f64; 2] = core::array::from_fn(|c| {
-            let (u, v, a) = (k.displacement[q + c], k.velocity[q + c], k.acceleration[q + c]);
-            weight[c] + ped.mass * (a0 * u + a2 * v + a3 * a) + ped.damping * (a1 * u + a4 * v + a5 * a)
-        });
-        for c in 0..2 {
-            linear[q + c] = bp[c] / op.pedestal[c];
+        // The pedestals: mass, damper, weight (the supports are in J).
+        let mut bp = [[0.0; 2]; MAX_PEDESTALS];
+        for (j, ped) in model.layout.pedestals.iter().enumerate().take(pairs.q) {
+            let (q, weight) = (pairs.pedestal(j), model.pedestal_weight(j));
+            bp[j] = core::array::from_fn(|c| {
+                let (u, v, a) = (k.displacement[q + c], k.velocity[q + c], k.acceleration[q + c]);
+                weight[c] + ped.mass * (a0 * u + a2 * v + a3 * a) + ped.damping[c] * (a1 * u + a4 * v + a5 * a)
+            });
+            for c in 0..2 {
+                linear[q + c] = bp[j][c] / op.pedestal[j][c];
+            }
         }
 
         // 3. The nonlinear forces, from Newmark's predictor.
-        let mut velocity = NlVector::zeros();
-        let mut positions = NlVector::zeros();
-        for i in 0..N_NONLINEAR {
+        let mut velocity = SVector::<f64, NL>::zeros();
+        let mut positions = SVector::<f64, NL>::zeros();
+        for i in 0..NL {
             let (u, v, a) = (k.displacement[i], k.velocity[i], k.acceleration[i]);
             velocity[i] = -a4 * v - a5 * a;
             positions[i] = u + h * v + (0.5 * h * h) * a;
@@ -282,7 +303,7 @@ impl<const N: usize, const H: usize> Engine<N, H> for Lean<H> {
         let mut eta = [C::ZERO; H];
         for (kk, e) in eta.iter_mut().enumerate() {
             let mut g = eigen[kk];
-            for a in 0..NL_PAIRS {
+            for a in 0..pairs.p {
                 g = g.add(C::new(force[2 * a], force[2 * a + 1]).scale(vt[kk][a]));
             }
             *e = op.d[kk].mul(g);
@@ -301,12 +322,15 @@ impl<const N: usize, const H: usize> Engine<N, H> for Lean<H> {
             k.acceleration[i] = du * a0 - v * a2 - a * a3;
         };
         for (i, z) in shaft.iter().enumerate() {
-            let p = 2 * pairs::model_pair(i);
+            let p = 2 * pairs.model(i);
             update(k, p, z.re);
             update(k, p + 1, z.im);
         }
-        for c in 0..2 {
-            update(k, q + c, (bp[c] + force[q + c]) / op.pedestal[c]);
+        for j in 0..pairs.q {
+            let q = pairs.pedestal(j);
+            for c in 0..2 {
+                update(k, q + c, (bp[j][c] + force[q + c]) / op.pedestal[j][c]);
+            }
         }
         if !k.displacement.as_slice().iter().chain(k.velocity.as_slice()).all(|v| v.is_finite()) {
             return Err(NewmarkError::NotFinite);

@@ -1,193 +1,275 @@
-//! The nonlinear load of the rotor and where it acts: both oil films (the
-//! right one between journal and pedestal), the rub at node 19 and the
-//! pedestal's vertical support, on the first eight coordinates
-//! ([`crate::reduced`] lists them).
+//! The nonlinear load of the rotor and where it acts: every bearing (an
+//! oil film or linear coefficients, between its journal and its pedestal or
+//! the ground), every rub, and each pedestal's vertical support, on the
+//! first `NL` coordinates ([`crate::layout`] lists them).
 
+use heapless::Vec;
 use nalgebra::{SMatrix, SVector};
 
 use crate::forces::looseness::Looseness;
 use crate::forces::oil_film::ShortBearing;
 use crate::forces::rub::Rub;
 use crate::forces::ForceTangent;
-use crate::reduced::{LEFT_JOURNAL, N_NONLINEAR, PEDESTAL, RIGHT_JOURNAL, RUB_NODE};
+use crate::layout::{Coefficients, MAX_BEARINGS, MAX_COEFFICIENTS, MAX_PEDESTALS, MAX_RUBS};
 use crate::stepper::{NonlinearForce, NonlinearLoad};
 
-pub(crate) type NlVector = SVector<f64, N_NONLINEAR>;
-
 /// The nonlinear coordinates' entries of a model-layout vector (they come
-/// first: journals, node 19, pedestal).
-pub(super) fn nonlinear<const N: usize>(v: &SVector<f64, N>) -> NlVector {
-    v.fixed_rows::<N_NONLINEAR>(0).into_owned()
+/// first: the nonlinear shaft pairs, then the pedestals).
+pub(super) fn nonlinear<const N: usize, const NL: usize>(v: &SVector<f64, N>) -> SVector<f64, NL> {
+    v.fixed_rows::<NL>(0).into_owned()
 }
-pub(crate) type NlMatrix = SMatrix<f64, N_NONLINEAR, N_NONLINEAR>;
 
-/// The nonlinear forces of the rotor on its first eight coordinates: both
-/// oil films (the right one between journal and pedestal), the rub at
-/// node 19 and the pedestal's vertical support.
-#[derive(Clone, Copy, Debug)]
+/// A bearing's law in the load.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum BearingForce {
+    /// The short-bearing film.
+    Film(ShortBearing),
+    /// Linear coefficients: rows of [`RotorLoad::coefficients`].
+    Linear { first: u8, count: u8 },
+}
+
+/// A bearing between the journal at nonlinear coordinate `journal` (x; y
+/// follows) and the housing at `housing` (a pedestal's x), or the ground.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct BearingLoad {
+    pub journal: usize,
+    pub housing: Option<usize>,
+    pub law: BearingForce,
+}
+
+/// A rub at the nonlinear coordinate `at` (x; y follows), its casing
+/// centred at `centre`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct RubLoad {
+    pub at: usize,
+    pub rub: Rub,
+    pub centre: [f64; 2],
+}
+
+/// The nonlinear forces of the rotor on its first `NL` coordinates.
+#[derive(Clone, Debug)]
 pub struct RotorLoad {
-    pub(crate) bearing: ShortBearing,
-    pub(crate) rub: Option<Rub>,
+    pub(crate) bearings: Vec<BearingLoad, MAX_BEARINGS>,
+    pub(crate) coefficients: Vec<Coefficients, MAX_COEFFICIENTS>,
+    /// The rubs in contact law (faults on); the first takes the
+    /// augmented-Lagrange multiplier when [`Self::rub_tolerance`] is finite.
+    pub(crate) rubs: Vec<RubLoad, MAX_RUBS>,
+    /// The first rub's penetration tolerance ζ, m (`∞`: compliant).
     pub(crate) rub_tolerance: f64,
-    pub(crate) casing_centre: [f64; 2],
-    pub(crate) support: Looseness,
+    /// Each pedestal's vertical support, acting on `pedestal_base + 2j + 1`.
+    pub(crate) supports: Vec<Looseness, MAX_PEDESTALS>,
+    /// Nonlinear coordinate of the first pedestal's x.
+    pub(crate) pedestal_base: usize,
 }
 
-fn pair(v: &NlVector, i: usize) -> [f64; 2] {
+/// One law of the load where it acts: a planar law between coordinates
+/// `i` (its node, x; y follows) and `h` (the housing's, or the ground),
+/// `+law` on `i`'s and `−law` on `h`'s; or a pedestal's vertical support
+/// at coordinate `i` with its force and slope.
+enum Visit<'a> {
+    Pair(&'a ForceTangent, usize, Option<usize>),
+    Support(usize, f64, f64),
+}
+
+fn pair<const NL: usize>(v: &SVector<f64, NL>, i: usize) -> [f64; 2] {
     [v[i], v[i + 1]]
 }
 
-impl RotorLoad {
-    /// Node 19's position relative to the casing centre, m, from `u` in the
-    /// model's layout (the nonlinear coordinates first).
+impl RubLoad {
+    /// The node's position relative to the casing centre, m, from `u` in
+    /// the model's layout (the nonlinear coordinates first).
     #[inline]
-    pub(super) fn rub_position<const N: usize>(&self, u: &SVector<f64, N>) -> [f64; 2] {
-        [u[RUB_NODE] - self.casing_centre[0], u[RUB_NODE + 1] - self.casing_centre[1]]
+    pub(super) fn position<const N: usize>(&self, u: &SVector<f64, N>) -> [f64; 2] {
+        [u[self.at] - self.centre[0], u[self.at + 1] - self.centre[1]]
     }
 }
 
-/// The planar laws of the load at one state: each film and the rub as a
-/// force with (optionally) its tangents, the support as force and slope.
-struct Laws {
-    left: ForceTangent,
-    /// The right film, journal relative to the pedestal.
-    right: ForceTangent,
-    rub: ForceTangent,
-    /// Vertical support of the pedestal: force, N, and slope, N/m.
-    support: (f64, f64),
-}
-
 impl RotorLoad {
-    /// The laws at positions `q`, velocities `w`; without their tangents
-    /// (left zero) unless `tangents`.
+    /// Whether the first rub is a rigid casing (the multiplier's).
+    pub(crate) fn rigid(&self) -> Option<&RubLoad> {
+        if self.rub_tolerance.is_finite() {
+            self.rubs.first()
+        } else {
+            None
+        }
+    }
+
+    /// The multiplier of rub `r`: `lambda` for the rigid casing, else 0.
+    fn multiplier(&self, r: usize, lambda: f64) -> f64 {
+        if r == 0 && self.rub_tolerance.is_finite() {
+            lambda
+        } else {
+            0.0
+        }
+    }
+
+    /// The linear bearing's coefficients at `speed`.
+    fn coefficients_at(&self, first: u8, count: u8, speed: f64) -> Coefficients {
+        crate::layout::coefficients_in(&self.coefficients[first as usize..(first + count) as usize], speed)
+    }
+
+    /// Visits every law at positions `q`, velocities `w` with its force and
+    /// (when `tangents`) its tangents, and where it acts ([`Visit`]).
     #[inline(always)]
-    fn laws(&self, q: &NlVector, w: &NlVector, speed: f64, lambda: f64, tangents: bool) -> Laws {
-        let film = |x: [f64; 2], v: [f64; 2]| {
-            if tangents {
-                self.bearing.force_and_tangent(x, v, speed)
+    fn laws<const NL: usize>(
+        &self,
+        q: &SVector<f64, NL>,
+        w: &SVector<f64, NL>,
+        speed: f64,
+        lambda: f64,
+        tangents: bool,
+        mut visit: impl FnMut(Visit),
+    ) {
+        for b in &self.bearings {
+            let (j, h) = (b.journal, b.housing);
+            let relative = |v: &SVector<f64, NL>| match h {
+                Some(p) => [v[j] - v[p], v[j + 1] - v[p + 1]],
+                None => pair(v, j),
+            };
+            let (x, v) = (relative(q), relative(w));
+            let law = match b.law {
+                BearingForce::Film(film) => {
+                    if tangents {
+                        film.force_and_tangent(x, v, speed)
+                    } else {
+                        ForceTangent { force: film.force(x, v, speed), ..ForceTangent::ZERO }
+                    }
+                }
+                BearingForce::Linear { first, count } => {
+                    let c = self.coefficients_at(first, count, speed);
+                    let (k, d) = (c.stiffness, c.damping);
+                    let force = [0, 1].map(|r| -(k[r][0] * x[0] + k[r][1] * x[1] + d[r][0] * v[0] + d[r][1] * v[1]));
+                    let neg = |m: [[f64; 2]; 2]| [[-m[0][0], -m[0][1]], [-m[1][0], -m[1][1]]];
+                    ForceTangent { force, d_position: neg(k), d_velocity: neg(d) }
+                }
+            };
+            visit(Visit::Pair(&law, j, h));
+        }
+        for (r, site) in self.rubs.iter().enumerate() {
+            let x = site.position(q);
+            let v = pair(w, site.at);
+            let lambda = self.multiplier(r, lambda);
+            let law = if tangents {
+                site.rub.force(x, v, speed, lambda).tangent
             } else {
-                ForceTangent { force: self.bearing.force(x, v, speed), ..ForceTangent::ZERO }
-            }
-        };
-        let left = film(pair(q, LEFT_JOURNAL), pair(w, LEFT_JOURNAL));
-        let (j, p) = (RIGHT_JOURNAL, PEDESTAL);
-        let right = film([q[j] - q[p], q[j + 1] - q[p + 1]], [w[j] - w[p], w[j + 1] - w[p + 1]]);
-        let rub = match &self.rub {
-            Some(rub) => {
-                let x = self.rub_position(q);
-                let v = pair(w, RUB_NODE);
-                if tangents {
-                    rub.force(x, v, speed, lambda).tangent
-                } else {
-                    ForceTangent { force: rub.force_only(x, v, speed, lambda), ..ForceTangent::ZERO }
+                ForceTangent { force: site.rub.force_only(x, v, speed, lambda), ..ForceTangent::ZERO }
+            };
+            visit(Visit::Pair(&law, site.at, None));
+        }
+        for (p, s) in self.supports.iter().enumerate() {
+            let i = self.pedestal_base + 2 * p + 1;
+            let (f, k) = s.force(q[i]);
+            visit(Visit::Support(i, f, k));
+        }
+    }
+
+    /// The forces at `q`, `w`, and, into `tangent` when given, the part
+    /// `part` of each law's tangents (the supports' slopes too when
+    /// `slopes`).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)] // the load's state and what to scatter where
+    fn evaluate_into<const NL: usize>(
+        &self,
+        q: &SVector<f64, NL>,
+        w: &SVector<f64, NL>,
+        speed: f64,
+        lambda: f64,
+        mut t: Option<&mut SMatrix<f64, NL, NL>>,
+        part: impl Fn(&ForceTangent) -> [[f64; 2]; 2],
+        slopes: bool,
+    ) -> SVector<f64, NL> {
+        let mut f = SVector::<f64, NL>::zeros();
+        let tangents = t.is_some();
+        if let Some(t) = t.as_deref_mut() {
+            // (Through the storage: nalgebra's element iterator behind
+            // `fill` costs ten instructions an entry.)
+            t.data.0 = [[0.0; NL]; NL];
+        }
+        self.laws(q, w, speed, lambda, tangents, |visit| match visit {
+            Visit::Pair(law, i, h) => {
+                for k in 0..2 {
+                    f[i + k] += law.force[k];
+                    if let Some(p) = h {
+                        f[p + k] -= law.force[k];
+                    }
+                }
+                if let Some(t) = t.as_deref_mut() {
+                    let m = part(law);
+                    let mut add = |r: usize, c: usize, sign: f64| {
+                        for a in 0..2 {
+                            for b in 0..2 {
+                                t[(r + a, c + b)] += sign * m[a][b];
+                            }
+                        }
+                    };
+                    add(i, i, 1.0);
+                    if let Some(p) = h {
+                        add(i, p, -1.0);
+                        add(p, i, -1.0);
+                        add(p, p, 1.0);
+                    }
                 }
             }
-            None => ForceTangent::ZERO,
-        };
-        Laws { left, right, rub, support: self.support.force(q[PEDESTAL + 1]) }
-    }
-
-    /// The nonlinear forces of `laws` on the eight coordinates: the right
-    /// film acts equally and oppositely on journal and pedestal.
-    fn forces(laws: &Laws) -> NlVector {
-        let mut f = NlVector::zeros();
-        let (j, p) = (RIGHT_JOURNAL, PEDESTAL);
-        for k in 0..2 {
-            f[LEFT_JOURNAL + k] += laws.left.force[k];
-            f[j + k] += laws.right.force[k];
-            f[p + k] -= laws.right.force[k];
-            f[RUB_NODE + k] += laws.rub.force[k];
-        }
-        f[p + 1] += laws.support.0;
+            Visit::Support(i, force, slope) => {
+                f[i] += force;
+                if slopes {
+                    if let Some(t) = t.as_deref_mut() {
+                        t[(i, i)] += slope;
+                    }
+                }
+            }
+        });
         f
     }
-
-    /// Scatters the 2 × 2 tangents `part(law)` of `laws` into an 8 × 8
-    /// matrix (the support's slope too, when `support`).
-    fn tangent(laws: &Laws, part: impl Fn(&ForceTangent) -> [[f64; 2]; 2], support: bool) -> NlMatrix {
-        let mut t = NlMatrix::zeros();
-        Self::tangent_into(laws, part, support, &mut t);
-        t
-    }
-
-    /// [`RotorLoad::tangent`] into `t`.
-    fn tangent_into(laws: &Laws, part: impl Fn(&ForceTangent) -> [[f64; 2]; 2], support: bool, t: &mut NlMatrix) {
-        // (Through the storage: nalgebra's element iterator behind `fill`
-        // costs ten instructions an entry.)
-        t.data.0 = [[0.0; N_NONLINEAR]; N_NONLINEAR];
-        let mut add = |m: [[f64; 2]; 2], i: usize, j: usize, sign: f64| {
-            for a in 0..2 {
-                for b in 0..2 {
-                    t[(i + a, j + b)] += sign * m[a][b];
-                }
-            }
-        };
-        let (j, p) = (RIGHT_JOURNAL, PEDESTAL);
-        add(part(&laws.left), LEFT_JOURNAL, LEFT_JOURNAL, 1.0);
-        let right = part(&laws.right);
-        add(right, j, j, 1.0);
-        add(right, j, p, -1.0);
-        add(right, p, j, -1.0);
-        add(right, p, p, 1.0);
-        add(part(&laws.rub), RUB_NODE, RUB_NODE, 1.0);
-        if support {
-            t[(p + 1, p + 1)] += laws.support.1;
-        }
-    }
 }
 
-impl NonlinearLoad<N_NONLINEAR> for RotorLoad {
-    fn evaluate(&self, q: &NlVector, w: &NlVector, speed: f64, lambda: f64) -> NonlinearForce<N_NONLINEAR> {
-        let laws = self.laws(q, w, speed, lambda, true);
-        NonlinearForce {
-            force: Self::forces(&laws),
-            d_position: Self::tangent(&laws, |t| t.d_position, true),
-            d_velocity: Self::tangent(&laws, |t| t.d_velocity, false),
-        }
+impl<const NL: usize> NonlinearLoad<NL> for RotorLoad {
+    fn evaluate(&self, q: &SVector<f64, NL>, w: &SVector<f64, NL>, speed: f64, lambda: f64) -> NonlinearForce<NL> {
+        let mut d_position = SMatrix::zeros();
+        let mut d_velocity = SMatrix::zeros();
+        let force = self.evaluate_into(q, w, speed, lambda, Some(&mut d_position), |t| t.d_position, true);
+        self.evaluate_into(q, w, speed, lambda, Some(&mut d_velocity), |t| t.d_velocity, false);
+        NonlinearForce { force, d_position, d_velocity }
     }
 
-    fn force(&self, q: &NlVector, w: &NlVector, speed: f64, lambda: f64) -> NlVector {
-        Self::forces(&self.laws(q, w, speed, lambda, false))
+    fn force(&self, q: &SVector<f64, NL>, w: &SVector<f64, NL>, speed: f64, lambda: f64) -> SVector<f64, NL> {
+        self.evaluate_into(q, w, speed, lambda, None, |t| t.d_position, false)
     }
 
     fn step_tangent(
         &self,
-        q: &NlVector,
-        w: &NlVector,
+        q: &SVector<f64, NL>,
+        w: &SVector<f64, NL>,
         speed: f64,
         lambda: f64,
         c: f64,
-        tangent: &mut NlMatrix,
-    ) -> NlVector {
-        let laws = self.laws(q, w, speed, lambda, true);
+        tangent: &mut SMatrix<f64, NL, NL>,
+    ) -> SVector<f64, NL> {
         let combined = |t: &ForceTangent| {
             let (p, v) = (t.d_position, t.d_velocity);
             [[p[0][0] + c * v[0][0], p[0][1] + c * v[0][1]], [p[1][0] + c * v[1][0], p[1][1] + c * v[1][1]]]
         };
-        Self::tangent_into(&laws, combined, true, tangent);
-        Self::forces(&laws)
+        self.evaluate_into(q, w, speed, lambda, Some(tangent), combined, true)
     }
 
-    /// Augmented-Lagrange update of the rub multiplier. The paper's
-    /// `λ += k_r δ` cuts the penetration per pass only by `k_r/(k_r + k_eff)`
-    /// (`k_eff ~ m/(βh²) ≫ k_r`). Here the update stiffness is the contact's
-    /// true one in this step, `1/(nᵀ C n)` with `C = ∂q/∂f` the step's
-    /// compliance at node 19 (the Schur complement of the step's Jacobian,
-    /// contact spring included): a Newton step on `δ(λ) = 0`, so the pass
-    /// after one update meets the tolerance `ζ` (a loaded step takes two
-    /// passes; measured at most 2 at 3000, 4500 and 8000 rpm).
+    /// Augmented-Lagrange update of the rigid casing's multiplier. The
+    /// paper's `λ += k_r δ` cuts the penetration per pass only by
+    /// `k_r/(k_r + k_eff)` (`k_eff ~ m/(βh²) ≫ k_r`). Here the update
+    /// stiffness is the contact's true one in this step, `1/(nᵀ C n)` with
+    /// `C = ∂q/∂f` the step's compliance at the rub's node (the Schur
+    /// complement of the step's Jacobian, contact spring included): a Newton
+    /// step on `δ(λ) = 0`, so the pass after one update meets the tolerance
+    /// `ζ` (a loaded step takes two passes; measured at most 2 at 3000, 4500
+    /// and 8000 rpm).
     fn update_multiplier(
         &self,
-        q: &NlVector,
+        q: &SVector<f64, NL>,
         lambda: f64,
         pass: u32,
-        compliance: impl FnOnce() -> NlMatrix,
+        compliance: impl FnOnce() -> SMatrix<f64, NL, NL>,
     ) -> Option<f64> {
-        let rub = self.rub.as_ref()?;
-        if self.rub_tolerance.is_infinite() {
-            return None;
-        }
-        let r = rub.contact(self.rub_position(q), lambda);
+        let site = self.rigid()?;
+        let r = site.rub.contact(site.position(q), lambda);
         if r.normal_force <= 0.0 {
             return (lambda != 0.0).then_some(0.0);
         }
@@ -204,9 +286,9 @@ impl NonlinearLoad<N_NONLINEAR> for RotorLoad {
         // and changes the rate of convergence, not the converged λ).
         let n = r.normal;
         let compliance = compliance();
-        let c = |a: usize, b: usize| compliance[(RUB_NODE + a, RUB_NODE + b)];
+        let c = |a: usize, b: usize| compliance[(site.at + a, site.at + b)];
         let ncn = n[0] * (c(0, 0) * n[0] + c(0, 1) * n[1]) + n[1] * (c(1, 0) * n[0] + c(1, 1) * n[1]);
-        let stiffness = if ncn > 0.0 { 1.0 / ncn } else { rub.stiffness };
+        let stiffness = if ncn > 0.0 { 1.0 / ncn } else { site.rub.stiffness };
         let next = libm::fmax(0.0, lambda + stiffness * r.penetration);
         (next != lambda).then_some(next)
     }

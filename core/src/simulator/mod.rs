@@ -14,7 +14,7 @@
 
 use core::f64::consts::TAU;
 
-use crate::forces::drive_torque::SHAFT_POLAR_INERTIA;
+use crate::layout::Layout;
 use crate::params::Parameters;
 use crate::reduced::{N_DOF, N_NONLINEAR, N_PAIRS};
 use crate::state::State;
@@ -36,19 +36,24 @@ use lean::Lean;
 pub use load::RotorLoad;
 pub(crate) use model::Model;
 pub use model::RotorModel;
-pub use outputs::Outputs;
 use outputs::SpinImpulse;
+pub use outputs::{Outputs, Readings};
 pub use reference::Reference;
 
 /// The faulted rotor, ready to step: by default the core's reduced model
-/// (`N = N_DOF` coordinates, `H = N_PAIRS` shaft pairs); any [`RotorModel`]
-/// of `H` pairs with the same layout steps the same way, with `N = 2H + 2`.
+/// of the paper's rotor (`N = N_DOF` coordinates, `H = N_PAIRS` shaft
+/// pairs, `NL = N_NONLINEAR` nonlinear coordinates); any [`RotorModel`] of
+/// `H` pairs steps the same way with its [`Layout`] of `Q` pedestals and
+/// `P` nonlinear shaft pairs, `N = 2(H + Q)`, `NL = 2(P + Q)`.
 #[derive(Clone, Debug)]
-pub struct Simulator<const N: usize = N_DOF, const H: usize = N_PAIRS> {
+pub struct Simulator<const N: usize = N_DOF, const H: usize = N_PAIRS, const NL: usize = N_NONLINEAR> {
     model: Model<H>,
-    engine: Lean<H>,
+    engine: Lean<H, NL>,
     state: State<N>,
     last_stats: StepStats,
+    /// The layout is the paper rotor's of the parameters (rebuilt with
+    /// them), not one given.
+    paper: bool,
 }
 
 /// One internal step as the stepping algorithm sees it: its length, the
@@ -70,7 +75,7 @@ pub(crate) struct InternalStep {
 }
 
 /// A stepping algorithm: the Newmark–Newton solve of one internal step.
-pub(crate) trait Engine<const N: usize, const H: usize> {
+pub(crate) trait Engine<const N: usize, const H: usize, const NL: usize> {
     /// Advances `k` in place to the end of `step`, with the rub multiplier
     /// `lambda` warm-started and updated in place (on error both are left
     /// unspecified: the caller restores them).
@@ -105,13 +110,25 @@ impl Simulator<N_DOF> {
     }
 }
 
-impl<const N: usize, const H: usize> Simulator<N, H> {
-    /// Builds the simulator of `model` (kept by reference: the core's own is
-    /// a table in flash) and places the rotor at rest in its static
+impl<const N: usize, const H: usize, const NL: usize> Simulator<N, H, NL> {
+    /// Builds the simulator of the paper rotor's `model` (kept by reference:
+    /// the core's own is a table in flash) with the layout of `params`
+    /// ([`Layout::paper`]) and places the rotor at rest in its static
     /// equilibrium at `params.initial_speed`.
     pub fn with_model(params: Parameters, model: &'static RotorModel<H>) -> Result<Self, BuildError> {
         let mut sim = Self::shell(model);
         sim.rebuild(params)?;
+        Ok(sim)
+    }
+
+    /// Builds the simulator of any rotor: its shaft `model` and its
+    /// `layout`, with the run's values of `params` (gravity, initial speed,
+    /// Rayleigh ratios, solver; its paper-rotor values are not used), at
+    /// rest in its static equilibrium at `params.initial_speed`.
+    pub fn with_layout(params: Parameters, model: &'static RotorModel<H>, layout: Layout) -> Result<Self, BuildError> {
+        let mut sim = Self::shell(model);
+        sim.paper = false;
+        sim.rebuild_with(params, layout)?;
         Ok(sim)
     }
 
@@ -123,6 +140,7 @@ impl<const N: usize, const H: usize> Simulator<N, H> {
             engine: Lean::NEW,
             state: State::at_rest(0.0),
             last_stats: StepStats { steps: 0, newton_iterations: 0, multiplier_passes: 0, jacobians: 0 },
+            paper: true,
         }
     }
 
@@ -131,11 +149,23 @@ impl<const N: usize, const H: usize> Simulator<N, H> {
     /// was. A simulator kept in one place (a microcontroller's RAM) is
     /// rebuilt without moving it.
     pub fn rebuild(&mut self, params: Parameters) -> Result<(), BuildError> {
-        const { assert!(N == 2 * H + 2, "a model of H pairs has 2H + 2 coordinates") };
+        let layout = if self.paper { Layout::paper(&params, self.model.rotor) } else { self.model.layout() };
+        self.rebuild_with(params, layout)
+    }
+
+    /// [`Simulator::rebuild`] with `layout`.
+    #[cold]
+    #[inline(never)]
+    fn rebuild_with(&mut self, params: Parameters, layout: Layout) -> Result<(), BuildError> {
+        const { assert!(N >= 2 * H && N.is_multiple_of(2) && NL <= N, "a model of H pairs has 2(H + Q) coordinates") };
         params.validate()?;
+        let (p, q) = (layout.nonlinear_pairs as usize, layout.pedestals.len());
+        if N != 2 * (H + q) || NL != 2 * (p + q) || p > H {
+            return Err(BuildError::Layout);
+        }
         // Built aside and moved in once whole: on error `self` is untouched.
-        let mut model = Model::healthy(params, self.model.rotor)?;
-        let mut state = model.place_at_rest()?;
+        let mut model = Model::healthy(params, self.model.rotor, layout)?;
+        let mut state = model.place_at_rest::<N, NL>()?;
         state.drive_torque = SpinImpulse::new(&model, &state).at_start();
         start_is_finite(&state, params.initial_speed)?;
         self.model = model;
@@ -169,11 +199,11 @@ impl<const N: usize, const H: usize> Simulator<N, H> {
     /// rotor's small vibrations, for modes and Campbell diagrams.
     pub fn linearized(&self) -> LinearDynamics<N> {
         let k = &self.state.kinematics;
-        let (q, w) = (load::nonlinear(&k.displacement), load::nonlinear(&k.velocity));
+        let (q, w) = (load::nonlinear::<N, NL>(&k.displacement), load::nonlinear::<N, NL>(&k.velocity));
         let f = self.model.load.evaluate(&q, &w, self.state.speed, self.state.multiplier);
         let mut lin = self.model.dense_dynamics();
-        for i in 0..N_NONLINEAR {
-            for j in 0..N_NONLINEAR {
+        for i in 0..NL {
+            for j in 0..NL {
                 lin.stiffness[(i, j)] -= f.d_position[(i, j)];
                 lin.damping[(i, j)] -= f.d_velocity[(i, j)];
             }
@@ -181,9 +211,15 @@ impl<const N: usize, const H: usize> Simulator<N, H> {
         lin
     }
 
-    /// Casing centre `[x, y]`, m.
+    /// The first rub's casing centre `[x, y]`, m (`[0, 0]` with no rub
+    /// in force).
     pub fn casing_centre(&self) -> [f64; 2] {
-        self.model.load.casing_centre
+        self.model.load.rubs.first().map_or([0.0; 2], |r| r.centre)
+    }
+
+    /// The layout the simulator was built with.
+    pub fn layout(&self) -> Layout {
+        self.model.layout()
     }
 
     /// The whole state.
@@ -208,8 +244,8 @@ impl<const N: usize, const H: usize> Simulator<N, H> {
     /// steps no longer than `solver.time_step`. On error the state is left
     /// as it was.
     pub fn step(&mut self, interval: f64, speed: f64) -> Result<(), StepError> {
-        let Self { model, engine, state, last_stats } = self;
-        drive(model, engine, state, last_stats, interval, speed)
+        let Self { model, engine, state, last_stats, .. } = self;
+        drive::<N, H, NL>(model, engine, state, last_stats, interval, speed)
     }
 
     /// [`Simulator::step`] after a jump of the speed to `start_speed` at the
@@ -227,7 +263,7 @@ impl<const N: usize, const H: usize> Simulator<N, H> {
         let result = self.step(interval, end_speed);
         match result {
             Ok(()) => {
-                self.state.drive_torque += SHAFT_POLAR_INERTIA * (start_speed - before.speed) / interval;
+                self.state.drive_torque += self.model.rotor.polar_inertia * (start_speed - before.speed) / interval;
             }
             Err(_) => self.state = before,
         }
@@ -251,9 +287,9 @@ fn start_is_finite<const N: usize>(state: &State<N>, speed: f64) -> Result<(), B
 /// interval into equal internal steps, ramps the speed linearly, applies the
 /// impact law after each step and commits the state only if every step
 /// succeeded.
-fn drive<const N: usize, const H: usize>(
+fn drive<const N: usize, const H: usize, const NL: usize>(
     model: &Model<H>,
-    engine: &mut impl Engine<N, H>,
+    engine: &mut impl Engine<N, H, NL>,
     state: &mut State<N>,
     last_stats: &mut StepStats,
     interval: f64,
@@ -293,14 +329,14 @@ fn drive<const N: usize, const H: usize>(
                 return Err(StepError::Solver { time, cause });
             }
         }
-        state.contact_force = spin.close_step(model, &mut state.kinematics, &step, state.multiplier);
+        state.contact_force = spin.close_step::<N, H, NL>(model, &mut state.kinematics, &step, state.multiplier);
         state.rotor_angle = phi.rem_euclid_tau();
         state.speed = speed_k;
         state.time = start.time + interval * (k as f64 / steps as f64);
     }
     // Land exactly on the requested speed.
     state.speed = speed;
-    state.drive_torque = spin.mean(interval, speed - speed0);
+    state.drive_torque = spin.mean(interval, speed - speed0, model.rotor.polar_inertia);
     Ok(())
 }
 

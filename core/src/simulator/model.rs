@@ -18,25 +18,26 @@
 
 use nalgebra::{ArrayStorage, SMatrix, SVector};
 
-use super::load::RotorLoad;
-use super::pairs::{self, model_pair, C, NL_PAIRS};
+use heapless::Vec;
+
+use super::load::{BearingForce, BearingLoad, RotorLoad, RubLoad};
+use super::pairs::{self, Pairs, C};
 use super::BuildError;
-use crate::forces::looseness::Looseness;
-use crate::forces::oil_film::ShortBearing;
-use crate::forces::rub::Rub;
+use crate::forces::drive_torque::SHAFT_POLAR_INERTIA;
 use crate::forces::unbalance::unbalance_force_along;
+use crate::layout::{BearingLaw, Layout, MAX_NONLINEAR_PAIRS};
 use crate::linalg::Cholesky;
-use crate::params::{LoosenessParameters, Parameters};
-use crate::reduced::{self, matrices, DISC1, DISC2, N_PAIRS, N_SHAFT, PEDESTAL, RUB_NODE};
+use crate::params::Parameters;
+use crate::reduced::{self, matrices, DISC1, DISC2, N_PAIRS, N_SHAFT};
 use crate::stepper::{LinearDynamics, Newmark};
 
 /// The linear shaft of a rotor model with `H` coordinate pairs, as one
 /// plane's matrices (module docs). The simulator's coordinates are
-/// `N = 2H + 2`: the pairs of the nonlinear coordinates first (left journal,
-/// right journal, node 19), then the pedestal's pair, then the other shaft
-/// pairs, x before y in each pair (as in [`crate::reduced`]). The core's own
-/// model is [`RotorModel::reduced`], tables in flash; the std harness builds
-/// the full-order one with the same layout.
+/// `N = 2(H + Q)` for `Q` pedestals: the nonlinear shaft pairs first, then
+/// the pedestals' pairs, then the other shaft pairs, x before y in each pair
+/// ([`crate::layout`]; the paper's rotor as in [`crate::reduced`]). The
+/// core's own model is [`RotorModel::reduced`], tables in flash; the std
+/// harness builds the full-order one, and any rotor file's.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RotorModel<const H: usize> {
     /// One plane's mass matrix `M_h`, kg (and kg·m², modal units).
@@ -48,12 +49,16 @@ pub struct RotorModel<const H: usize> {
     /// Vertical weight of each pair per m/s² of gravity (the load is
     /// `g` times this in y, so negative), kg.
     pub weight_per_g: SVector<f64, H>,
-    /// First two bending frequencies of the shaft on 1e9 N/m supports, rad/s
-    /// (the Rayleigh reference).
+    /// First two bending frequencies of the shaft on its Rayleigh reference
+    /// supports, rad/s (1e9 N/m at the paper rotor's bearings).
     pub rayleigh_omega: [f64; 2],
-    /// Indices of the x of disc 1's two nodes (y follows each).
+    /// Polar moment of inertia of the shaft and discs about the axis, kg·m²
+    /// (the drive torque's `I_p`).
+    pub polar_inertia: f64,
+    /// The paper rotor's layout: indices of the x of disc 1's two nodes (y
+    /// follows each; [`Layout::paper`]).
     pub disc1: [usize; 2],
-    /// Indices of the x of disc 2's two nodes (y follows each).
+    /// The same of disc 2's.
     pub disc2: [usize; 2],
 }
 
@@ -102,6 +107,7 @@ static REDUCED: RotorModel<N_PAIRS> = RotorModel {
     gyroscopic: plane(&matrices::SHAFT_GYROSCOPIC, true),
     weight_per_g: vertical(&matrices::SHAFT_WEIGHT_PER_G),
     rayleigh_omega: matrices::RAYLEIGH_OMEGA,
+    polar_inertia: SHAFT_POLAR_INERTIA,
     disc1: DISC1,
     disc2: DISC2,
 };
@@ -120,152 +126,177 @@ impl<const H: usize> Model<H> {
         Self {
             params: Parameters::DEFAULT,
             rotor,
+            layout: Layout::EMPTY,
+            pairs: Pairs { p: 0, q: 0 },
             rayleigh: [0.0; 2],
-            pedestal: Pedestal { mass: 0.0, damping: 0.0, stiffness: [0.0; 2] },
-            disc_nodes: [0; 4],
             load: RotorLoad {
-                bearing: ShortBearing {
-                    length: 0.0,
-                    diameter: 0.0,
-                    clearance: 0.0,
-                    viscosity: 0.0,
-                    wall_stiffness: 0.0,
-                },
-                rub: None,
+                bearings: Vec::new(),
+                coefficients: Vec::new(),
+                rubs: Vec::new(),
                 rub_tolerance: 0.0,
-                casing_centre: [0.0; 2],
-                support: Looseness { foundation_stiffness: 0.0, bolt_stiffness: 0.0, gap: 0.0 },
+                supports: Vec::new(),
+                pedestal_base: 0,
             },
             scheme: Newmark::AVERAGE_ACCELERATION,
-            impact: ImpactConstants { mobility: [[0.0; H]; NL_PAIRS], damping: [0.0; H], gyroscopic: [0.0; H] },
+            impact: ImpactConstants {
+                mobility: [[0.0; H]; MAX_NONLINEAR_PAIRS],
+                damping: [0.0; H],
+                gyroscopic: [0.0; H],
+            },
         }
     }
 }
 
-/// The pedestal (node 26) with its linear supports.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Pedestal {
-    /// Mass `m_p`, kg.
-    pub mass: f64,
-    /// Damper `d` in x and y, N·s/m.
-    pub damping: f64,
-    /// Linear support in x (`k_f3`) and y (none: the looseness law), N/m.
-    pub stiffness: [f64; 2],
-}
-
 /// The constants of the rigid casing's impact law (module `contact`):
 /// `M⁻¹` at the nonlinear coordinates and what damping and gyroscopic
-/// forces make of an impulse at node 19.
+/// forces make of an impulse at the first rub's node.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct ImpactConstants<const H: usize> {
     /// Columns of `M_h⁻¹` at the nonlinear shaft pairs, 1/kg.
-    pub mobility: [[f64; H]; NL_PAIRS],
-    /// `M_h⁻¹ C_h M_h⁻¹ e₁₉`, 1/(kg·s).
+    pub mobility: [[f64; H]; MAX_NONLINEAR_PAIRS],
+    /// `M_h⁻¹ C_h M_h⁻¹ e_r` (`e_r` the first rub's pair), 1/(kg·s).
     pub damping: [f64; H],
-    /// `M_h⁻¹ G_h M_h⁻¹ e₁₉`, 1/kg (per rad/s; the coupling is `−i` times it).
+    /// `M_h⁻¹ G_h M_h⁻¹ e_r`, 1/kg (per rad/s; the coupling is `−i` times it).
     pub gyroscopic: [f64; H],
 }
 
-/// Everything of a simulator that the parameters fix: matrices, loads and
-/// the constants of the impact law. Read, never written, by a step.
+/// Everything of a simulator that the parameters and the layout fix:
+/// matrices, loads and the constants of the impact law. Read, never
+/// written, by a step.
 #[derive(Clone, Debug)]
 pub(crate) struct Model<const H: usize> {
     pub(super) params: Parameters,
     pub(crate) rotor: &'static RotorModel<H>,
+    pub(crate) layout: Layout,
+    pub(crate) pairs: Pairs,
     /// Rayleigh coefficients `(α, β)` of the shaft's damping, 1/s and s.
     pub(crate) rayleigh: [f64; 2],
-    pub(crate) pedestal: Pedestal,
-    pub(crate) disc_nodes: [usize; 4],
     pub(crate) load: RotorLoad,
     pub(crate) scheme: Newmark,
     pub(crate) impact: ImpactConstants<H>,
 }
 
 impl<const H: usize> Model<H> {
-    /// The model of the healthy rotor (oil films, no rub, the pedestal on
-    /// its foundation) with `params` (validated) and the shaft `rotor`.
+    /// The model of the healthy rotor (its bearings, no rub, every pedestal
+    /// on its linear support) with `params` (validated: the run's
+    /// values), the shaft `rotor` and its `layout`.
     #[cold] // once per build; out of line, its temporaries out of callers' frames
     #[inline(never)]
-    pub(super) fn healthy(params: Parameters, rotor: &'static RotorModel<H>) -> Result<Self, BuildError> {
+    pub(super) fn healthy(
+        params: Parameters,
+        rotor: &'static RotorModel<H>,
+        mut layout: Layout,
+    ) -> Result<Self, BuildError> {
         let [w1, w2] = rotor.rayleigh_omega;
         let (alpha, beta) = reduced::rayleigh_coefficients(params.rayleigh_xi1, params.rayleigh_xi2, w1, w2);
-        let disc_nodes = [rotor.disc1[0], rotor.disc1[1], rotor.disc2[0], rotor.disc2[1]];
+        let pairs = Pairs { p: layout.nonlinear_pairs as usize, q: layout.pedestals.len() };
+        let pedestal_base = 2 * pairs.p;
+        let mut bearings = Vec::new();
+        for b in &layout.bearings {
+            let law = match b.law {
+                BearingLaw::Film(film) => BearingForce::Film(film),
+                BearingLaw::Linear { first, count } => BearingForce::Linear { first, count },
+            };
+            let housing = b.pedestal.map(|j| pedestal_base + 2 * j as usize);
+            // (The layout's capacities are the load's.)
+            let _ = bearings.push(BearingLoad { journal: 2 * b.journal as usize, housing, law });
+        }
+        let supports = layout.pedestals.iter().map(|p| p.vertical(false)).collect();
+        // The linear bearings' tables live in the load, once (the layout
+        // keeps the rest; `layout()` puts them back).
+        let load = RotorLoad {
+            bearings,
+            coefficients: core::mem::take(&mut layout.coefficients),
+            rubs: Vec::new(),
+            rub_tolerance: layout.rub_tolerance,
+            supports,
+            pedestal_base,
+        };
         let mut model = Self {
             params,
             rotor,
+            layout,
+            pairs,
             rayleigh: [alpha, beta],
-            pedestal: Pedestal {
-                mass: params.pedestal.mass,
-                damping: params.pedestal.damping,
-                // Horizontal support of the pedestal is linear; the vertical
-                // one is the looseness law in the nonlinear load.
-                stiffness: [params.looseness.foundation_stiffness, 0.0],
-            },
-            disc_nodes,
-            load: RotorLoad {
-                bearing: ShortBearing::from(&params.bearing),
-                rub: None,
-                rub_tolerance: params.rub.tolerance,
-                casing_centre: [0.0; 2],
-                support: Looseness::from(&LoosenessParameters { enabled: false, ..params.looseness }),
-            },
+            load,
             scheme: Newmark { beta: params.solver.beta, gamma: params.solver.gamma },
-            impact: ImpactConstants { mobility: [[0.0; H]; NL_PAIRS], damping: [0.0; H], gyroscopic: [0.0; H] },
+            impact: ImpactConstants {
+                mobility: [[0.0; H]; MAX_NONLINEAR_PAIRS],
+                damping: [0.0; H],
+                gyroscopic: [0.0; H],
+            },
         };
         let mass = model.mass_inverse()?;
-        for (a, column) in model.impact.mobility.iter_mut().enumerate() {
+        for (a, column) in model.impact.mobility.iter_mut().enumerate().take(pairs.p) {
             *column = core::array::from_fn(|i| if i == a { 1.0 } else { 0.0 });
             mass.solve(column);
         }
-        let e = model.impact.mobility[RUB_NODE / 2];
-        let mut damping = model.damping_times(&e);
-        mass.solve(&mut damping);
-        let mut gyroscopic = mul(&rotor.gyroscopic, &e);
-        mass.solve(&mut gyroscopic);
-        model.impact.damping = damping;
-        model.impact.gyroscopic = gyroscopic;
+        if let Some(rub) = model.layout.rubs.first() {
+            let e = model.impact.mobility[rub.pair as usize];
+            let mut damping = model.damping_times(&e);
+            mass.solve(&mut damping);
+            let mut gyroscopic = mul(&rotor.gyroscopic, &e);
+            mass.solve(&mut gyroscopic);
+            model.impact.damping = damping;
+            model.impact.gyroscopic = gyroscopic;
+        }
         Ok(model)
     }
 
-    /// The faults of the parameters added to the healthy model, with the
-    /// casing centred at `casing_centre` (m).
-    pub(super) fn add_faults(&mut self, casing_centre: [f64; 2]) {
-        self.load.casing_centre = casing_centre;
-        self.load.rub = self.params.rub.enabled.then(|| Rub::from(&self.params.rub));
-        self.load.support = Looseness::from(&self.params.looseness);
+    /// The layout the model was built with, whole.
+    #[cold]
+    #[inline(never)]
+    pub(super) fn layout(&self) -> Layout {
+        Layout { coefficients: self.load.coefficients.clone(), ..self.layout.clone() }
+    }
+
+    /// The faults of the layout added to the healthy model, each rub's
+    /// casing centred at `centres[r]` (m).
+    #[cold]
+    #[inline(never)]
+    pub(super) fn add_faults(&mut self, centres: &[[f64; 2]]) {
+        self.load.rubs.clear();
+        for (site, &centre) in self.layout.rubs.iter().zip(centres) {
+            if site.enabled {
+                let _ = self.load.rubs.push(RubLoad { at: 2 * site.pair as usize, rub: site.rub, centre });
+            }
+        }
+        // The multiplier is the first layout rub's: a rigid casing that is
+        // not there leaves the others compliant.
+        let first_on = self.layout.rubs.first().is_some_and(|r| r.enabled);
+        self.load.rub_tolerance = if first_on { self.layout.rub_tolerance } else { f64::INFINITY };
+        self.load.supports = self.layout.pedestals.iter().map(|p| p.vertical(true)).collect();
     }
 
     /// External load at rotor angle `phi`, speed and acceleration, in the
-    /// model's layout: weight and unbalance (half of each disc's on each of
-    /// its two nodes).
+    /// model's layout: weight and unbalance.
     pub(crate) fn external_load<const N: usize>(&self, phi: f64, speed: f64, accel: f64) -> SVector<f64, N> {
         let mut f = self.weight();
         let (s, c) = libm::sincos(phi);
-        let [ux, uy] = self.unbalance([c, s], speed, accel);
-        for &i in &self.disc_nodes {
-            f[i] += ux;
-            f[i + 1] += uy;
+        for u in &self.layout.unbalances {
+            let [ux, uy] = unbalance_force_along(u.magnitude, rotate([c, s], u.phase), speed, accel);
+            for &i in &u.coordinates {
+                f[i as usize] += ux;
+                f[i as usize + 1] += uy;
+            }
         }
         f
     }
 
-    /// The weight of the shaft, discs and pedestal in the model's layout, N.
+    /// The weight of the shaft, discs and pedestals in the model's layout, N.
     pub(crate) fn weight<const N: usize>(&self) -> SVector<f64, N> {
         let g = self.params.gravity;
         let shaft: [C; H] = core::array::from_fn(|i| C::new(0.0, g * self.rotor.weight_per_g[i]));
-        pairs::assemble(&shaft, self.pedestal_weight())
+        let pedestals: [[f64; 2]; crate::layout::MAX_PEDESTALS] = core::array::from_fn(|j| self.pedestal_weight(j));
+        pairs::assemble(&shaft, &pedestals[..self.pairs.q], self.pairs)
     }
 
-    /// The pedestal's weight, N (x, y).
-    pub(crate) fn pedestal_weight(&self) -> [f64; 2] {
-        [0.0, -self.pedestal.mass * self.params.gravity]
-    }
-
-    /// The unbalance force on each of the four disc nodes (half a disc's),
-    /// N, with the unbalance along `direction` = (cos φ, sin φ) of the rotor
-    /// angle φ, at the speed and acceleration.
-    pub(crate) fn unbalance(&self, direction: [f64; 2], speed: f64, accel: f64) -> [f64; 2] {
-        unbalance_force_along(0.5 * self.params.unbalance, direction, speed, accel)
+    /// Pedestal `j`'s weight, N (x, y); zero beyond the last.
+    pub(crate) fn pedestal_weight(&self, j: usize) -> [f64; 2] {
+        match self.layout.pedestals.get(j) {
+            Some(p) => [0.0, -p.mass * self.params.gravity],
+            None => [0.0; 2],
+        }
     }
 
     /// `M_h⁻¹` as a Cholesky factorisation.
@@ -281,10 +312,10 @@ impl<const H: usize> Model<H> {
     }
 
     /// The linear matrices of all `N` coordinates, assembled (for linear
-    /// analyses and the reference stepper; `N = 2H + 2`).
+    /// analyses and the reference stepper; `N = 2(H + Q)`).
     pub(crate) fn dense_dynamics<const N: usize>(&self) -> LinearDynamics<N> {
-        const { assert!(N == 2 * H + 2, "a model of H pairs has 2H + 2 coordinates") };
         let r = self.rotor;
+        let pairs = self.pairs;
         let [alpha, beta] = self.rayleigh;
         let mut d = LinearDynamics {
             mass: SMatrix::zeros(),
@@ -294,7 +325,7 @@ impl<const H: usize> Model<H> {
         };
         for i in 0..H {
             for j in 0..H {
-                let (pi, pj) = (2 * model_pair(i), 2 * model_pair(j));
+                let (pi, pj) = (2 * pairs.model(i), 2 * pairs.model(j));
                 for c in 0..2 {
                     let (m, k) = (r.mass[(i, j)], r.stiffness[(i, j)]);
                     d.mass[(pi + c, pj + c)] = m;
@@ -305,14 +336,28 @@ impl<const H: usize> Model<H> {
                 d.gyroscopic[(pi + 1, pj)] = -r.gyroscopic[(i, j)];
             }
         }
-        let p = &self.pedestal;
-        for c in 0..2 {
-            d.mass[(PEDESTAL + c, PEDESTAL + c)] = p.mass;
-            d.damping[(PEDESTAL + c, PEDESTAL + c)] = p.damping;
-            d.stiffness[(PEDESTAL + c, PEDESTAL + c)] = p.stiffness[c];
+        for (j, p) in self.layout.pedestals.iter().enumerate() {
+            let q = pairs.pedestal(j);
+            let stiffness = [p.stiffness_x, 0.0];
+            for c in 0..2 {
+                d.mass[(q + c, q + c)] = p.mass;
+                d.damping[(q + c, q + c)] = p.damping[c];
+                d.stiffness[(q + c, q + c)] = stiffness[c];
+            }
         }
         d
     }
+}
+
+/// `(cos φ, sin φ)` turned by the phase `(cos ψ, sin ψ)`: `(cos(φ + ψ),
+/// sin(φ + ψ))`, the direction itself at phase 0 (bit for bit).
+#[inline(always)]
+pub(crate) fn rotate(direction: [f64; 2], phase: [f64; 2]) -> [f64; 2] {
+    if phase == [1.0, 0.0] {
+        return direction;
+    }
+    let ([c, s], [cp, sp]) = (direction, phase);
+    [c * cp - s * sp, s * cp + c * sp]
 }
 
 /// `A x` of a square matrix and a vector of plain arrays.

@@ -1,9 +1,13 @@
 //! The simulator's outputs: positions, rub force and contact, rotor angle,
 //! and the drive torque with the bookkeeping of a step that gives it.
 
+use heapless::Vec;
+
+use super::load::BearingForce;
+use super::model::rotate;
 use super::{InternalStep, Model, Simulator};
-use crate::forces::drive_torque::{bearing_drag, rub_torque, unbalance_torque_along, DriveTorque, SHAFT_POLAR_INERTIA};
-use crate::reduced::{LEFT_JOURNAL, PEDESTAL, RIGHT_JOURNAL, RUB_NODE};
+use crate::forces::drive_torque::{bearing_drag, rub_torque, unbalance_torque_along, DriveTorque};
+use crate::layout::{MAX_PROBES, MAX_RUBS, MAX_UNBALANCES, MAX_UNBALANCE_NODES};
 use crate::state::State;
 use crate::stepper::Kinematics;
 
@@ -87,76 +91,169 @@ impl Outputs {
     }
 }
 
-impl<const N: usize, const H: usize> Simulator<N, H> {
-    /// The outputs at the present state.
-    pub fn outputs(&self) -> Outputs {
+/// What a rotor of any layout reports: each probe's position and each
+/// rub's normal force and contact, m and N.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Readings {
+    /// Each probe's `[x, y]`: the mean of its nodes (or its pedestal), m.
+    pub probes: Vec<[f64; 2], MAX_PROBES>,
+    /// Each rub's normal force in the equations of motion, N (the first
+    /// rub's as the last step ended: with a rigid casing its step mean).
+    pub rub_force: Vec<f64, MAX_RUBS>,
+    /// Whether each rub's disc touches its casing.
+    pub rub_contact: Vec<bool, MAX_RUBS>,
+}
+
+impl<const N: usize, const H: usize, const NL: usize> Simulator<N, H, NL> {
+    /// What the probes and rubs read at the present state, for any layout.
+    #[inline(never)]
+    pub fn readings(&self) -> Readings {
         let (model, state) = (&self.model, &self.state);
         let u = &state.kinematics.displacement;
-        let mean = |a: [usize; 2], k: usize| 0.5 * (u[a[0] + k] + u[a[1] + k]);
-        let [a, b, c, d] = model.disc_nodes;
-        let (d1, d2) = ([a, b], [c, d]);
-        // Touching: the step's contact carried load, or the persisting one does.
-        let touching = match &model.load.rub {
-            Some(rub) => rub.contact(model.load.rub_position(u), state.multiplier).normal_force > 0.0,
-            None => false,
-        };
+        let mut out = Readings::default();
+        for p in &model.layout.probes {
+            let n = p.coordinates.len() as f64;
+            let sum = |k: usize| p.coordinates.iter().map(|&i| u[i as usize + k]).fold(0.0, |a, b| a + b);
+            let mean = if p.coordinates.len() == 2 {
+                // (½(a + b), as the paper rotor's disc outputs have it)
+                let [a, b] = [p.coordinates[0] as usize, p.coordinates[1] as usize];
+                [0.5 * (u[a] + u[b]), 0.5 * (u[a + 1] + u[b + 1])]
+            } else if p.coordinates.len() == 1 {
+                let a = p.coordinates[0] as usize;
+                [u[a], u[a + 1]]
+            } else {
+                [sum(0) / n, sum(1) / n]
+            };
+            let _ = out.probes.push(mean);
+        }
+        // The layout's rubs; those switched off read nothing.
+        let mut active = model.load.rubs.iter().enumerate();
+        let mut next = active.next();
+        for site in &model.layout.rubs {
+            let (force, contact) = match next {
+                Some((r, load)) if load.at == 2 * site.pair as usize && site.enabled => {
+                    next = active.next();
+                    let lambda = if r == 0 && model.load.rub_tolerance.is_finite() { state.multiplier } else { 0.0 };
+                    let normal = load.rub.contact(load.position(u), lambda).normal_force;
+                    // The first rub's force is the step's (the state's); the
+                    // others' are springs, read off their penetration.
+                    let force = if r == 0 { state.contact_force } else { normal };
+                    (force, normal > 0.0 || force > 0.0)
+                }
+                _ => (0.0, false),
+            };
+            let _ = out.rub_force.push(force);
+            let _ = out.rub_contact.push(contact);
+        }
+        out
+    }
+
+    /// The outputs at the present state: the paper rotor's
+    /// ([`crate::layout::Layout::paper`]: its probes disc 1, disc 2, both
+    /// journals and the pedestal, its one rub). For another layout the
+    /// first five probes and the first rub fill these fields (those it
+    /// lacks read 0); [`Simulator::readings`] reads any layout.
+    pub fn outputs(&self) -> Outputs {
+        let r = self.readings();
+        let probe = |i: usize| r.probes.get(i).copied().unwrap_or([0.0; 2]);
+        let [d1, d2, jl, jr, ped] = [0, 1, 2, 3, 4].map(probe);
         Outputs {
-            disk1_x: mean(d1, 0),
-            disk1_y: mean(d1, 1),
-            disk2_x: mean(d2, 0),
-            disk2_y: mean(d2, 1),
-            journal_left_x: u[LEFT_JOURNAL],
-            journal_left_y: u[LEFT_JOURNAL + 1],
-            journal_right_x: u[RIGHT_JOURNAL],
-            journal_right_y: u[RIGHT_JOURNAL + 1],
-            pedestal_x: u[PEDESTAL],
-            pedestal_y: u[PEDESTAL + 1],
-            rub_normal_force: state.contact_force,
-            rub_contact: touching || state.contact_force > 0.0,
-            rotor_angle: state.rotor_angle,
-            drive_torque: state.drive_torque,
+            disk1_x: d1[0],
+            disk1_y: d1[1],
+            disk2_x: d2[0],
+            disk2_y: d2[1],
+            journal_left_x: jl[0],
+            journal_left_y: jl[1],
+            journal_right_x: jr[0],
+            journal_right_y: jr[1],
+            pedestal_x: ped[0],
+            pedestal_y: ped[1],
+            rub_normal_force: r.rub_force.first().copied().unwrap_or(0.0),
+            rub_contact: r.rub_contact.first().copied().unwrap_or(false),
+            rotor_angle: self.state.rotor_angle,
+            drive_torque: self.state.drive_torque,
         }
     }
 }
 
+/// `a + b`, or `b` where there is no `a` yet (a sum of terms bit for bit
+/// the terms' own sum, whatever the sign of a zero).
+fn plus(a: Option<f64>, b: f64) -> Option<f64> {
+    Some(a.map_or(b, |a| a + b))
+}
+
 /// The torque terms of the spin equation at one instant (N·m, the inertia
-/// left at 0): both journals' drag, the rub's friction (compliant casing;
-/// `λ` the rub multiplier; none clear of the casing) and both discs'
-/// unbalances (half of each on each of its two nodes, as the lateral
-/// unbalance force), at the kinematics `k`, speed `speed` (rad/s) and the
-/// unbalances' direction `(cos φ, sin φ)` of the rotor angle φ.
+/// left at 0): every film's drag (a linear bearing passes no moment), every
+/// rub's friction (`λ` the first rub's multiplier; none clear of the
+/// casing; the first rub's own term apart too) and every unbalance (as the
+/// lateral unbalance force), at the kinematics `k`, speed `speed` (rad/s)
+/// and the rotor angle's direction `(cos φ, sin φ)`.
+#[inline(never)]
 fn torque_terms<const N: usize, const H: usize>(
     model: &Model<H>,
     k: &Kinematics<N>,
     speed: f64,
     direction: [f64; 2],
     lambda: f64,
-) -> DriveTorque {
+) -> (DriveTorque, f64) {
     let load = &model.load;
     let (u, v, a) = (&k.displacement, &k.velocity, &k.acceleration);
     let pair = |x: &nalgebra::SVector<f64, N>, i: usize| [x[i], x[i + 1]];
-    let relative =
-        |x: &nalgebra::SVector<f64, N>| [x[RIGHT_JOURNAL] - x[PEDESTAL], x[RIGHT_JOURNAL + 1] - x[PEDESTAL + 1]];
-    let bearings = bearing_drag(&load.bearing, pair(u, LEFT_JOURNAL), pair(v, LEFT_JOURNAL), speed)
-        + bearing_drag(&load.bearing, relative(u), relative(v), speed);
-    let rub = match &load.rub {
-        Some(rub) => {
-            let position = load.rub_position(u);
-            let normal = rub.contact(position, lambda).normal_force;
-            rub_torque(rub, position, pair(v, RUB_NODE), speed, normal)
-        }
-        None => 0.0,
-    };
-    // The torque is linear in the accelerations: all four half unbalances at
-    // the mean acceleration of their nodes.
-    let mut sum = [0.0; 2];
-    for &i in &model.disc_nodes {
-        sum = [sum[0] + a[i], sum[1] + a[i + 1]];
+    let mut bearings = None;
+    for b in &load.bearings {
+        let BearingForce::Film(film) = b.law else { continue };
+        let relative = |x: &nalgebra::SVector<f64, N>| match b.housing {
+            Some(p) => [x[b.journal] - x[p], x[b.journal + 1] - x[p + 1]],
+            None => pair(x, b.journal),
+        };
+        bearings = plus(bearings, bearing_drag(&film, relative(u), relative(v), speed));
     }
-    let n = model.disc_nodes.len() as f64;
-    let mean = [sum[0] / n, sum[1] / n];
-    let unbalance = unbalance_torque_along(0.5 * n * model.params.unbalance, direction, mean, model.params.gravity);
-    DriveTorque { inertia: 0.0, bearings, rub, unbalance }
+    let (mut rub, mut first) = (None, 0.0);
+    for (r, site) in load.rubs.iter().enumerate() {
+        let position = site.position(u);
+        let lambda = if r == 0 && load.rub_tolerance.is_finite() { lambda } else { 0.0 };
+        let normal = site.rub.contact(position, lambda).normal_force;
+        let t = rub_torque(&site.rub, position, pair(v, site.at), speed, normal);
+        if r == 0 {
+            first = t;
+        }
+        rub = plus(rub, t);
+    }
+    // The torque is linear in the accelerations: each group's unbalances
+    // at the mean acceleration of their nodes.
+    let mut unbalance = None;
+    for g in &model.layout.unbalances {
+        let mut sum = [0.0; 2];
+        for &i in &g.coordinates {
+            let i = i as usize;
+            sum = [sum[0] + a[i], sum[1] + a[i + 1]];
+        }
+        let n = g.coordinates.len() as f64;
+        let mean = [sum[0] / n, sum[1] / n];
+        let t = unbalance_torque_along(n * g.magnitude, rotate(direction, g.phase), mean, model.params.gravity);
+        unbalance = plus(unbalance, t);
+    }
+    let torque = DriveTorque {
+        inertia: 0.0,
+        bearings: bearings.unwrap_or(0.0),
+        rub: rub.unwrap_or(0.0),
+        unbalance: unbalance.unwrap_or(0.0),
+    };
+    (torque, first)
+}
+
+/// The velocities of every unbalance's nodes.
+type UnbalanceVelocities = Vec<[f64; 2], { MAX_UNBALANCES * MAX_UNBALANCE_NODES }>;
+
+#[inline(never)]
+fn unbalance_velocities<const N: usize, const H: usize>(model: &Model<H>, k: &Kinematics<N>) -> UnbalanceVelocities {
+    let mut out = Vec::new();
+    for g in &model.layout.unbalances {
+        for &i in &g.coordinates {
+            let _ = out.push([k.velocity[i as usize], k.velocity[i as usize + 1]]);
+        }
+    }
+    out
 }
 
 /// The drive's angular impulse over one call of `step`, summed internal
@@ -180,8 +277,9 @@ fn torque_terms<const N: usize, const H: usize>(
 /// velocity change `Δv = M⁻¹E Π` of the unbalance's disc nodes adds
 /// `(m e/2) u⊥·Δv` each.
 pub(super) struct SpinImpulse {
-    /// The terms at the start of the next internal step.
-    start: DriveTorque,
+    /// The terms at the start of the next internal step, and the first
+    /// rub's share of them.
+    start: (DriveTorque, f64),
     /// `∫ (T_b + T_r + T_u) dt` so far, N·m·s, term by term.
     sum: DriveTorque,
 }
@@ -200,7 +298,8 @@ impl SpinImpulse {
     /// multiplier `lambda`: applies the impact law ([`Model::close_contact`],
     /// whose mean normal force it returns) and adds the step's angular
     /// impulse.
-    pub(super) fn close_step<const N: usize, const H: usize>(
+    #[inline(never)]
+    pub(super) fn close_step<const N: usize, const H: usize, const NL: usize>(
         &mut self,
         model: &Model<H>,
         k: &mut Kinematics<N>,
@@ -209,31 +308,43 @@ impl SpinImpulse {
     ) -> f64 {
         let (h, speed, direction) = (step.h, step.speed, step.direction);
         let end = torque_terms(model, k, speed, direction, lambda);
-        let before: [[f64; 2]; 4] = model.disc_nodes.map(|i| [k.velocity[i], k.velocity[i + 1]]);
-        let rub_velocity = [k.velocity[RUB_NODE], k.velocity[RUB_NODE + 1]];
-        let contact_force = model.close_contact(k, h, speed, lambda);
+        let before = unbalance_velocities(model, k);
+        let rigid = model.load.rigid().copied();
+        let rub_velocity = rigid.map(|site| [k.velocity[site.at], k.velocity[site.at + 1]]);
+        let contact_force = model.close_contact::<N, NL>(k, h, speed, lambda);
+        let ((start, start_first), (end_terms, end_first)) = (self.start, end);
         let sum = &mut self.sum;
-        sum.bearings += 0.5 * h * (self.start.bearings + end.bearings);
-        sum.unbalance += 0.5 * h * (self.start.unbalance + end.unbalance);
-        sum.rub += match &model.load.rub {
-            Some(rub) if model.load.rub_tolerance.is_finite() => {
-                let position = model.load.rub_position(&k.displacement);
+        sum.bearings += 0.5 * h * (start.bearings + end_terms.bearings);
+        sum.unbalance += 0.5 * h * (start.unbalance + end_terms.unbalance);
+        sum.rub += match (rigid, rub_velocity) {
+            (Some(site), Some(velocity)) => {
+                let position = site.position(&k.displacement);
                 // f R_d s per newton of normal force (the law is linear in
                 // it), at the velocity before the impulse, as `Rub::impulse`.
-                h * contact_force * rub_torque(rub, position, rub_velocity, speed, 1.0)
+                let first = h * contact_force * rub_torque(&site.rub, position, velocity, speed, 1.0);
+                if model.load.rubs.len() > 1 {
+                    // The other (compliant) rubs by the trapezoidal rule.
+                    first + 0.5 * h * ((start.rub - start_first) + (end_terms.rub - end_first))
+                } else {
+                    first
+                }
             }
-            _ => 0.5 * h * (self.start.rub + end.rub),
+            _ => 0.5 * h * (start.rub + end_terms.rub),
         };
-        let after: [[f64; 2]; 4] = model.disc_nodes.map(|i| [k.velocity[i], k.velocity[i + 1]]);
+        let after = unbalance_velocities(model, k);
         self.start = if after == before {
             end
         } else {
             // An impact: the unbalances' share of it, and the terms at the
             // velocities the next step starts from.
-            let half = 0.5 * model.params.unbalance;
-            let [c, s] = direction;
-            for (b, a) in before.iter().zip(after.iter()) {
-                sum.unbalance += half * (c * (a[1] - b[1]) - s * (a[0] - b[0]));
+            let mut n = 0;
+            for g in &model.layout.unbalances {
+                let [c, s] = rotate(direction, g.phase);
+                for _ in &g.coordinates {
+                    let (b, a) = (before[n], after[n]);
+                    sum.unbalance += g.magnitude * (c * (a[1] - b[1]) - s * (a[0] - b[0]));
+                    n += 1;
+                }
             }
             torque_terms(model, k, speed, direction, lambda)
         };
@@ -243,14 +354,14 @@ impl SpinImpulse {
     /// The drive torque at the state the sum started from, with `Ω̇ = 0`,
     /// N·m (the output before any step).
     pub(super) fn at_start(&self) -> f64 {
-        self.start.total()
+        self.start.0.total()
     }
 
     /// The mean drive torque over a step of `interval` seconds in which the
     /// speed changed by `speed_change` (rad/s, a jump at its start
     /// included), N·m.
-    pub(super) fn mean(&self, interval: f64, speed_change: f64) -> f64 {
+    pub(super) fn mean(&self, interval: f64, speed_change: f64, polar_inertia: f64) -> f64 {
         let s = &self.sum;
-        (SHAFT_POLAR_INERTIA * speed_change + s.bearings + s.rub + s.unbalance) / interval
+        (polar_inertia * speed_change + s.bearings + s.rub + s.unbalance) / interval
     }
 }

@@ -4,28 +4,51 @@
 
 use nalgebra::SVector;
 
-/// Shaft pairs that carry nonlinear forces: left journal, right journal,
-/// node 19 (model pairs 0, 1, 2; the pedestal is model pair 3).
-pub(crate) const NL_PAIRS: usize = 3;
-/// Model pair of the pedestal.
-pub(crate) const PEDESTAL_PAIR: usize = crate::reduced::PEDESTAL / 2;
-
-/// Model pair (coordinates `2p`, `2p + 1`) of shaft pair `k`: the pedestal's
-/// pair sits between the nonlinear shaft pairs and the rest.
-pub(crate) const fn model_pair(k: usize) -> usize {
-    if k < PEDESTAL_PAIR {
-        k
-    } else {
-        k + 1
-    }
+/// Where the pairs of a model of `H` shaft pairs sit among its
+/// coordinates: the `p` nonlinear shaft pairs first, then the `q`
+/// pedestals, then the other shaft pairs ([`crate::layout`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Pairs {
+    /// Shaft pairs a nonlinear force acts on.
+    pub p: usize,
+    /// Pedestals.
+    pub q: usize,
 }
 
-/// Shaft pair of model pair `p` (not the pedestal's).
-pub(crate) const fn shaft_pair(p: usize) -> usize {
-    if p < PEDESTAL_PAIR {
-        p
-    } else {
-        p - 1
+impl Pairs {
+    /// The pairs of a model of `N` coordinates, `H` shaft pairs and `NL`
+    /// nonlinear coordinates (`N = 2(H + q)`, `NL = 2(p + q)`): constants of
+    /// the sizes, so that loops over them unroll as over literals.
+    #[inline(always)]
+    pub const fn of<const N: usize, const H: usize, const NL: usize>() -> Self {
+        let q = (N - 2 * H) / 2;
+        Self { p: NL / 2 - q, q }
+    }
+
+    /// Model pair (coordinates `2m`, `2m + 1`) of shaft pair `k`.
+    #[inline(always)]
+    pub const fn model(self, k: usize) -> usize {
+        if k < self.p {
+            k
+        } else {
+            k + self.q
+        }
+    }
+
+    /// Shaft pair of model pair `m` (not a pedestal's).
+    #[inline(always)]
+    pub const fn shaft(self, m: usize) -> usize {
+        if m < self.p {
+            m
+        } else {
+            m - self.q
+        }
+    }
+
+    /// Model index of pedestal `j`'s x (y follows).
+    #[inline(always)]
+    pub const fn pedestal(self, j: usize) -> usize {
+        2 * (self.p + j)
     }
 }
 
@@ -71,30 +94,35 @@ impl C {
     }
 }
 
-/// The shaft pairs of a model-layout vector of `N = 2H + 2` coordinates.
-pub(crate) fn shaft<const N: usize, const H: usize>(v: &SVector<f64, N>) -> [C; H] {
+/// The shaft pairs of a model-layout vector of `N = 2(H + q)` coordinates.
+pub(crate) fn shaft<const N: usize, const H: usize>(v: &SVector<f64, N>, pairs: Pairs) -> [C; H] {
     core::array::from_fn(|k| {
-        let p = 2 * model_pair(k);
-        C::new(v[p], v[p + 1])
+        let m = 2 * pairs.model(k);
+        C::new(v[m], v[m + 1])
     })
 }
 
-/// The pedestal's two coordinates of a model-layout vector.
-pub(crate) fn pedestal<const N: usize>(v: &SVector<f64, N>) -> [f64; 2] {
-    let p = 2 * PEDESTAL_PAIR;
-    [v[p], v[p + 1]]
+/// Pedestal `j`'s two coordinates of a model-layout vector.
+pub(crate) fn pedestal<const N: usize>(v: &SVector<f64, N>, pairs: Pairs, j: usize) -> [f64; 2] {
+    let m = pairs.pedestal(j);
+    [v[m], v[m + 1]]
 }
 
-/// The model-layout vector of shaft pairs and pedestal.
-pub(crate) fn assemble<const N: usize, const H: usize>(shaft: &[C; H], pedestal: [f64; 2]) -> SVector<f64, N> {
-    const { assert!(N == 2 * H + 2, "a model of H pairs has 2H + 2 coordinates") };
+/// The model-layout vector of shaft pairs and pedestals.
+pub(crate) fn assemble<const N: usize, const H: usize>(
+    shaft: &[C; H],
+    pedestals: &[[f64; 2]],
+    pairs: Pairs,
+) -> SVector<f64, N> {
     let mut v = SVector::zeros();
     for (k, z) in shaft.iter().enumerate() {
-        let p = 2 * model_pair(k);
-        (v[p], v[p + 1]) = (z.re, z.im);
+        let m = 2 * pairs.model(k);
+        (v[m], v[m + 1]) = (z.re, z.im);
     }
-    let p = 2 * PEDESTAL_PAIR;
-    (v[p], v[p + 1]) = (pedestal[0], pedestal[1]);
+    for (j, p) in pedestals.iter().enumerate().take(pairs.q) {
+        let m = pairs.pedestal(j);
+        (v[m], v[m + 1]) = (p[0], p[1]);
+    }
     v
 }
 

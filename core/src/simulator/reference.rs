@@ -13,25 +13,25 @@ use crate::stepper::{Kinematics, LinearDynamics, NewmarkError, StepOperator, Ste
 /// [`Simulator`] through the same interval splitting, loads and impact law
 /// as the simulator's own [`Simulator::step`].
 #[derive(Clone, Debug)]
-pub struct Reference<const N: usize = N_DOF, const H: usize = N_PAIRS> {
+pub struct Reference<const N: usize = N_DOF, const H: usize = N_PAIRS, const NL: usize = N_NONLINEAR> {
     dynamics: LinearDynamics<N>,
-    operator: Option<StepOperator<N, N_NONLINEAR>>,
+    operator: Option<StepOperator<N, NL>>,
 }
 
-impl<const N: usize, const H: usize> Reference<N, H> {
+impl<const N: usize, const H: usize, const NL: usize> Reference<N, H, NL> {
     /// The reference stepper of `sim`'s model.
-    pub fn new(sim: &Simulator<N, H>) -> Self {
+    pub fn new(sim: &Simulator<N, H, NL>) -> Self {
         Self { dynamics: sim.model.dense_dynamics(), operator: None }
     }
 
     /// [`Simulator::step`] with the reference algorithm.
-    pub fn step(&mut self, sim: &mut Simulator<N, H>, interval: f64, speed: f64) -> Result<(), StepError> {
+    pub fn step(&mut self, sim: &mut Simulator<N, H, NL>, interval: f64, speed: f64) -> Result<(), StepError> {
         let Simulator { model, state, last_stats, .. } = sim;
-        drive(model, self, state, last_stats, interval, speed)
+        drive::<N, H, NL>(model, self, state, last_stats, interval, speed)
     }
 }
 
-impl<const N: usize, const H: usize> Engine<N, H> for Reference<N, H> {
+impl<const N: usize, const H: usize, const NL: usize> Engine<N, H, NL> for Reference<N, H, NL> {
     fn advance(
         &mut self,
         model: &Model<H>,

@@ -3,11 +3,11 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use super::load::{nonlinear, NlVector};
-use super::pairs::{self, mul_add, C, NL_PAIRS, PEDESTAL_PAIR};
+use super::load::{nonlinear, BearingForce};
+use super::pairs::{self, mul_add, Pairs, C};
 use super::{BuildError, Model};
+use crate::layout::{BearingLaw, CasingCentre, MAX_NONLINEAR_PAIRS, MAX_PEDESTALS, MAX_RUBS};
 use crate::linalg::{Cholesky, Lu};
-use crate::reduced::{N_NONLINEAR, RUB_NODE};
 use crate::state::State;
 use crate::stepper::{Kinematics, NonlinearLoad};
 
@@ -18,76 +18,91 @@ const STATIC_MAX_ITERATIONS: u32 = 400;
 /// Largest growth of the residual a static step may make and be taken.
 const GROWTH_TAKEN: f64 = 2.0;
 
-type NlMatrix = SMatrix<f64, N_NONLINEAR, N_NONLINEAR>;
-
-/// Displacements of the shaft's pairs and the pedestal, m.
+/// Displacements of the shaft's pairs and the pedestals, m.
 #[derive(Clone, Copy, Debug)]
 struct Position<const H: usize> {
     shaft: [C; H],
-    pedestal: [f64; 2],
+    pedestals: [[f64; 2]; MAX_PEDESTALS],
 }
 
 impl<const H: usize> Position<H> {
-    fn nonlinear(&self) -> NlVector {
-        let mut q = NlVector::zeros();
-        for a in 0..NL_PAIRS {
+    const ZERO: Self = Self { shaft: [C::ZERO; H], pedestals: [[0.0; 2]; MAX_PEDESTALS] };
+
+    fn nonlinear<const NL: usize>(&self, pairs: Pairs) -> SVector<f64, NL> {
+        let mut q = SVector::<f64, NL>::zeros();
+        for a in 0..pairs.p {
             (q[2 * a], q[2 * a + 1]) = (self.shaft[a].re, self.shaft[a].im);
         }
-        let p = 2 * PEDESTAL_PAIR;
-        (q[p], q[p + 1]) = (self.pedestal[0], self.pedestal[1]);
+        for j in 0..pairs.q {
+            let p = pairs.pedestal(j);
+            (q[p], q[p + 1]) = (self.pedestals[j][0], self.pedestals[j][1]);
+        }
         q
     }
 
-    fn norm2(&self) -> f64 {
-        self.shaft.iter().map(|z| z.norm2()).sum::<f64>() + self.pedestal.iter().map(|p| p * p).sum::<f64>()
+    fn norm2(&self, pairs: Pairs) -> f64 {
+        self.shaft.iter().map(|z| z.norm2()).sum::<f64>()
+            + self.pedestals[..pairs.q].iter().flatten().map(|p| p * p).sum::<f64>()
+    }
+
+    fn finite(&self) -> bool {
+        self.shaft.iter().all(|z| z.re.is_finite() && z.im.is_finite())
+            && self.pedestals.iter().flatten().all(|p| p.is_finite())
     }
 }
 
 impl<const H: usize> Model<H> {
-    /// Centres the casing once, on the healthy rotor's equilibrium (or where
-    /// the parameters put it), adds the faults, and returns the rotor at
+    /// Centres each casing once, on the healthy rotor's equilibrium (or
+    /// where the layout puts it), adds the faults, and returns the rotor at
     /// rest in its static equilibrium at the initial speed.
     #[cold] // once per build; out of line, its temporaries out of callers' frames
     #[inline(never)]
-    pub(super) fn place_at_rest<const N: usize>(&mut self) -> Result<State<N>, BuildError> {
+    pub(super) fn place_at_rest<const N: usize, const NL: usize>(&mut self) -> Result<State<N>, BuildError> {
         let params = self.params;
-        let mut start = Position { shaft: [C::ZERO; H], pedestal: [0.0; 2] };
-        let centre = if params.rub.casing_auto {
-            let speed = params.rub.casing_reference_speed;
-            start = self.static_equilibrium(speed, start).ok_or(BuildError::NoEquilibrium(speed))?;
-            let node = start.shaft[RUB_NODE / 2];
-            [node.re, node.im]
-        } else {
-            params.rub.casing_centre
-        };
-        self.add_faults(centre);
+        let mut start = Position::ZERO;
+        let mut centres = [[0.0; 2]; MAX_RUBS];
+        for (r, site) in self.layout.rubs.clone().iter().enumerate() {
+            centres[r] = match site.centre {
+                CasingCentre::Auto(speed) => {
+                    start = self.static_equilibrium::<NL>(speed, start).ok_or(BuildError::NoEquilibrium(speed))?;
+                    let node = start.shaft[site.pair as usize];
+                    [node.re, node.im]
+                }
+                CasingCentre::Fixed(centre) => centre,
+            };
+        }
+        self.add_faults(&centres[..self.layout.rubs.len()]);
         let speed = params.initial_speed;
         let mut state = State::at_rest(speed);
-        // Start from the healthy equilibrium: the disc is then inside the casing.
-        let u = self.static_equilibrium(speed, start).ok_or(BuildError::NoEquilibrium(speed))?;
-        state.kinematics.displacement = pairs::assemble(&u.shaft, u.pedestal);
-        // The equilibrium holds the rub (if touching) with the penalty law.
-        if let Some(rub) = &self.load.rub {
-            let node = u.shaft[RUB_NODE / 2];
-            state.contact_force = rub.contact([node.re - centre[0], node.im - centre[1]], 0.0).normal_force;
+        // Start from the healthy equilibrium: the discs are then inside their casings.
+        let u = self.static_equilibrium::<NL>(speed, start).ok_or(BuildError::NoEquilibrium(speed))?;
+        state.kinematics.displacement = pairs::assemble(&u.shaft, &u.pedestals[..self.pairs.q], self.pairs);
+        // The equilibrium holds the first rub (if touching) with the penalty law.
+        if let Some(site) = self.load.rubs.first() {
+            state.contact_force = site.rub.contact(site.position(&state.kinematics.displacement), 0.0).normal_force;
         }
-        state.kinematics.acceleration = self.acceleration(&state.kinematics, speed)?;
+        state.kinematics.acceleration = self.acceleration::<N, NL>(&state.kinematics, speed)?;
         Ok(state)
     }
 
     /// Acceleration that satisfies the equations of motion at `k`, at
     /// constant `speed`, rotor angle 0 and `λ = 0` (the start of a run):
-    /// `M_h z̈ = F − (C_h − iΩG_h) ż − K_h z` on the shaft, likewise on the
-    /// pedestal.
+    /// `M_h z̈ = F − (C_h − iΩG_h) ż − K_h z` on the shaft, likewise on
+    /// each pedestal.
     #[cold]
     #[inline(never)]
-    fn acceleration<const N: usize>(&self, k: &Kinematics<N>, speed: f64) -> Result<SVector<f64, N>, BuildError> {
+    fn acceleration<const N: usize, const NL: usize>(
+        &self,
+        k: &Kinematics<N>,
+        speed: f64,
+    ) -> Result<SVector<f64, N>, BuildError> {
         let (u, v) = (&k.displacement, &k.velocity);
-        let f = self.load.force(&nonlinear(u), &nonlinear(v), speed, 0.0);
+        let pairs = self.pairs;
+        let f: SVector<f64, NL> = self.load.force(&nonlinear(u), &nonlinear(v), speed, 0.0);
         let ext = self.external_load::<N>(0.0, speed, 0.0);
-        let (z, zd) = (pairs::shaft::<N, H>(u), pairs::shaft::<N, H>(v));
-        let mut rhs = pairs::shaft::<N, H>(&ext);
-        for a in 0..NL_PAIRS {
+        let (z, zd) = (pairs::shaft::<N, H>(u, pairs), pairs::shaft::<N, H>(v, pairs));
+        let mut rhs = pairs::shaft::<N, H>(&ext, pairs);
+        for a in 0..pairs.p {
             rhs[a] = rhs[a].add(C::new(f[2 * a], f[2 * a + 1]));
         }
         let zd_re = zd.map(|z| z.re);
@@ -106,32 +121,53 @@ impl<const H: usize> Model<H> {
         let (mut re, mut im) = (rhs.map(|z| z.re), rhs.map(|z| z.im));
         mass.solve(&mut re);
         mass.solve(&mut im);
-        let p = &self.pedestal;
-        let (pu, pv, pe) = (pairs::pedestal(u), pairs::pedestal(v), pairs::pedestal(&ext));
-        let q = 2 * PEDESTAL_PAIR;
-        let pedestal: [f64; 2] =
-            core::array::from_fn(|c| (pe[c] + f[q + c] - p.damping * pv[c] - p.stiffness[c] * pu[c]) / p.mass);
-        Ok(pairs::assemble::<N, H>(&core::array::from_fn(|i| C::new(re[i], im[i])), pedestal))
+        let mut pedestals = [[0.0; 2]; MAX_PEDESTALS];
+        for (j, p) in self.layout.pedestals.iter().enumerate() {
+            let (pu, pv, pe) =
+                (pairs::pedestal(u, pairs, j), pairs::pedestal(v, pairs, j), pairs::pedestal(&ext, pairs, j));
+            let q = pairs.pedestal(j);
+            let stiffness = [p.stiffness_x, 0.0];
+            pedestals[j] =
+                core::array::from_fn(|c| (pe[c] + f[q + c] - p.damping[c] * pv[c] - stiffness[c] * pu[c]) / p.mass);
+        }
+        let shaft = core::array::from_fn(|i| C::new(re[i], im[i]));
+        Ok(pairs::assemble::<N, H>(&shaft, &pedestals[..pairs.q], pairs))
     }
 
     /// The residual `K u − W − P f(u, 0)` of the static equilibrium and the
     /// tangent `∂f/∂q` of the nonlinear load at `u`.
     #[cold]
     #[inline(never)]
-    fn static_residual(&self, u: &Position<H>, speed: f64) -> (Position<H>, NlMatrix) {
-        let q = u.nonlinear();
-        let mut t = NlMatrix::zeros();
-        let f = self.load.step_tangent(&q, &NlVector::zeros(), speed, 0.0, 0.0, &mut t);
+    fn static_residual<const NL: usize>(&self, u: &Position<H>, speed: f64) -> (Position<H>, SMatrix<f64, NL, NL>) {
+        let pairs = self.pairs;
+        let q = u.nonlinear::<NL>(pairs);
+        let mut t = SMatrix::<f64, NL, NL>::zeros();
+        let f = self.load.step_tangent(&q, &SVector::zeros(), speed, 0.0, 0.0, &mut t);
         let g = self.params.gravity;
         let mut shaft: [C; H] = core::array::from_fn(|i| C::new(0.0, -g * self.rotor.weight_per_g[i]));
         mul_add(&self.rotor.stiffness.data.0, &u.shaft, &mut shaft);
-        for a in 0..NL_PAIRS {
+        for a in 0..pairs.p {
             shaft[a] = shaft[a].sub(C::new(f[2 * a], f[2 * a + 1]));
         }
-        let p = 2 * PEDESTAL_PAIR;
-        let weight = [0.0, -self.pedestal.mass * g];
-        let pedestal = core::array::from_fn(|c| self.pedestal.stiffness[c] * u.pedestal[c] - weight[c] - f[p + c]);
-        (Position { shaft, pedestal }, t)
+        let mut pedestals = [[0.0; 2]; MAX_PEDESTALS];
+        for (j, ped) in self.layout.pedestals.iter().enumerate() {
+            let p = pairs.pedestal(j);
+            let weight = [0.0, -ped.mass * g];
+            let stiffness = [ped.stiffness_x, 0.0];
+            pedestals[j] = core::array::from_fn(|c| stiffness[c] * u.pedestals[j][c] - weight[c] - f[p + c]);
+        }
+        (Position { shaft, pedestals }, t)
+    }
+
+    /// The stiffness that holds the nonlinear coordinates in the static
+    /// solver's Newton matrix: the stiffest bearing wall (1e9 N/m without
+    /// a film).
+    fn holding_stiffness(&self) -> f64 {
+        let walls = self.layout.bearings.iter().filter_map(|b| match b.law {
+            BearingLaw::Film(f) => Some(f.wall_stiffness),
+            BearingLaw::Linear { .. } => None,
+        });
+        walls.fold(None, |m: Option<f64>, w| Some(m.map_or(w, |m| m.max(w)))).unwrap_or(1e9)
     }
 
     /// Solves `(K − P T Pᵀ + μM) Δ = R` for the Newton step of the static
@@ -142,34 +178,43 @@ impl<const H: usize> Model<H> {
     /// `Δ = A⁻¹R + A⁻¹P (I − T' S_A)⁻¹ T' PᵀA⁻¹R`, `S_A = PᵀA⁻¹P`.
     #[cold]
     #[inline(never)]
-    fn static_newton_step(&self, r: &Position<H>, t: &NlMatrix, mu: f64) -> Option<Position<H>> {
-        let ks = self.params.bearing.wall_stiffness;
+    fn static_newton_step<const NL: usize>(
+        &self,
+        r: &Position<H>,
+        t: &SMatrix<f64, NL, NL>,
+        mu: f64,
+    ) -> Option<Position<H>> {
+        let pairs = self.pairs;
+        let ks = self.holding_stiffness();
         let (m, k) = (&self.rotor.mass, &self.rotor.stiffness);
         let a = Cholesky::new(core::array::from_fn(|j| {
-            core::array::from_fn(|i| k[(i, j)] + mu * m[(i, j)] + if i == j && i < NL_PAIRS { ks } else { 0.0 })
+            core::array::from_fn(|i| k[(i, j)] + mu * m[(i, j)] + if i == j && i < pairs.p { ks } else { 0.0 })
         }))?;
-        let p = &self.pedestal;
-        let ap: [f64; 2] = core::array::from_fn(|c| p.stiffness[c] + mu * p.mass + ks);
+        let mut ap = [[1.0; 2]; MAX_PEDESTALS];
+        for (j, p) in self.layout.pedestals.iter().enumerate() {
+            let stiffness = [p.stiffness_x, 0.0];
+            ap[j] = core::array::from_fn(|c| stiffness[c] + mu * p.mass + ks);
+        }
         // A⁻¹R
         let (mut re, mut im) = (r.shaft.map(|z| z.re), r.shaft.map(|z| z.im));
         a.solve(&mut re);
         a.solve(&mut im);
         let mut delta = Position {
             shaft: core::array::from_fn(|i| C::new(re[i], im[i])),
-            pedestal: core::array::from_fn(|c| r.pedestal[c] / ap[c]),
+            pedestals: core::array::from_fn(|j| core::array::from_fn(|c| r.pedestals[j][c] / ap[j][c])),
         };
         // Z = A⁻¹P: one real column per nonlinear pair, the same in x and y.
-        let z: [[f64; H]; NL_PAIRS] = core::array::from_fn(|b| {
-            let mut col = core::array::from_fn(|i| if i == b { 1.0 } else { 0.0 });
-            a.solve(&mut col);
-            col
-        });
-        let q = 2 * PEDESTAL_PAIR;
-        // S_A = PᵀZ: block-diagonal in x and y, the pedestal apart.
+        let mut z = [[0.0; H]; MAX_NONLINEAR_PAIRS];
+        for (b, col) in z.iter_mut().enumerate().take(pairs.p) {
+            *col = core::array::from_fn(|i| if i == b { 1.0 } else { 0.0 });
+            a.solve(col);
+        }
+        let q = 2 * pairs.p;
+        // S_A = PᵀZ: block-diagonal in x and y, the pedestals apart.
         let s_a = |i: usize, j: usize| {
             if i >= q || j >= q {
                 if i == j {
-                    1.0 / ap[i - q]
+                    1.0 / ap[(i - q) / 2][(i - q) % 2]
                 } else {
                     0.0
                 }
@@ -180,25 +225,27 @@ impl<const H: usize> Model<H> {
             }
         };
         let tp = |i: usize, j: usize| t[(i, j)] + if i == j { ks } else { 0.0 };
-        let w = delta.nonlinear();
-        let capacitance = NlMatrix::from_fn(|i, j| {
-            let ts: f64 = (0..N_NONLINEAR).map(|k| tp(i, k) * s_a(k, j)).sum();
+        let w = delta.nonlinear::<NL>(pairs);
+        let capacitance = SMatrix::<f64, NL, NL>::from_fn(|i, j| {
+            let ts: f64 = (0..NL).map(|k| tp(i, k) * s_a(k, j)).sum();
             if i == j {
                 1.0 - ts
             } else {
                 -ts
             }
         });
-        let rhs = NlVector::from_fn(|i, _| (0..N_NONLINEAR).map(|k| tp(i, k) * w[k]).sum());
+        let rhs = SVector::<f64, NL>::from_fn(|i, _| (0..NL).map(|k| tp(i, k) * w[k]).sum());
         let y = Lu::new(capacitance)?.solve(&rhs);
-        for (b, col) in z.iter().enumerate() {
+        for (b, col) in z.iter().enumerate().take(pairs.p) {
             let yb = C::new(y[2 * b], y[2 * b + 1]);
             for (d, &zi) in delta.shaft.iter_mut().zip(col) {
                 *d = d.add(yb.scale(zi));
             }
         }
-        for c in 0..2 {
-            delta.pedestal[c] += y[q + c] / ap[c];
+        for j in 0..pairs.q {
+            for c in 0..2 {
+                delta.pedestals[j][c] += y[q + 2 * j + c] / ap[j][c];
+            }
         }
         Some(delta)
     }
@@ -229,48 +276,63 @@ impl<const H: usize> Model<H> {
     /// `3 × STATIC_MAX_ITERATIONS` trial steps in all.
     #[cold]
     #[inline(never)]
-    fn static_equilibrium(&self, speed: f64, start: Position<H>) -> Option<Position<H>> {
-        let drop = -self.params.bearing.clearance * sign(self.params.gravity);
-        let resting = Position { shaft: [C::new(0.0, drop); H], pedestal: [0.0; 2] };
-        let centred = Position { shaft: [C::ZERO; H], pedestal: [0.0; 2] };
-        self.settle(speed, start).or_else(|| self.settle(speed, resting)).or_else(|| self.settle(speed, centred))
+    fn static_equilibrium<const NL: usize>(&self, speed: f64, start: Position<H>) -> Option<Position<H>> {
+        let drop = -self.resting_clearance() * sign(self.params.gravity);
+        let resting = Position { shaft: [C::new(0.0, drop); H], ..Position::ZERO };
+        let centred = Position::ZERO;
+        self.settle::<NL>(speed, start)
+            .or_else(|| self.settle::<NL>(speed, resting))
+            .or_else(|| self.settle::<NL>(speed, centred))
+    }
+
+    /// How far the shaft lies from the centre when it rests on its bearing
+    /// walls: the smallest film clearance (0 with no film).
+    fn resting_clearance(&self) -> f64 {
+        let films = self.layout.bearings.iter().filter_map(|b| match b.law {
+            BearingLaw::Film(f) => Some(f.clearance),
+            BearingLaw::Linear { .. } => None,
+        });
+        films.fold(None, |m: Option<f64>, c| Some(m.map_or(c, |m| m.min(c)))).unwrap_or(0.0)
     }
 
     /// The iteration of [`Self::static_equilibrium`] from `start`.
     #[cold]
     #[inline(never)]
-    fn settle(&self, speed: f64, start: Position<H>) -> Option<Position<H>> {
+    fn settle<const NL: usize>(&self, speed: f64, start: Position<H>) -> Option<Position<H>> {
+        let pairs = self.pairs;
         let mut u = start;
-        let (mut r, mut t) = self.static_residual(&u, speed);
-        // Forces balanced to 1e-10 of the weight (the shaft's is ~28 N).
+        let (mut r, mut t) = self.static_residual::<NL>(&u, speed);
+        // Forces balanced to 1e-10 of the weight (the paper shaft's is ~28 N).
         let g = self.params.gravity;
         let weight2 = self.rotor.weight_per_g.iter().map(|w| (g * w) * (g * w)).sum::<f64>()
-            + (self.pedestal.mass * g) * (self.pedestal.mass * g);
+            + self.layout.pedestals.iter().map(|p| (p.mass * g) * (p.mass * g)).sum::<f64>();
         let balance = 1e-10 * libm::sqrt(weight2).max(1.0);
         // ... or to rounding, where the internal forces dwarf the weight (a
         // light rotor, or a stiff wall): 1e-15 (≈ 5 ulp) of |K| |u| + |T| |q|.
+        let pedestal_stiffness = self.layout.pedestals.iter().map(|p| p.stiffness_x.max(0.0)).fold(0.0, f64::max);
         let k_norm = (0..H)
             .map(|i| (0..H).map(|j| libm::fabs(self.rotor.stiffness[(i, j)])).sum::<f64>())
-            .fold(self.pedestal.stiffness[0].max(self.pedestal.stiffness[1]), f64::max);
-        let rounding =
-            |u: &Position<H>, t: &NlMatrix| 1e-15 * (k_norm * libm::sqrt(u.norm2()) + t.amax() * u.nonlinear().norm());
+            .fold(pedestal_stiffness, f64::max);
+        let rounding = |u: &Position<H>, t: &SMatrix<f64, NL, NL>| {
+            1e-15 * (k_norm * libm::sqrt(u.norm2(pairs)) + t.amax() * u.nonlinear::<NL>(pairs).norm())
+        };
         // μ starts as a 1 ms pseudo time step on the mass.
         let mut mu = 1e6;
         for _ in 0..STATIC_MAX_ITERATIONS {
-            let norm = libm::sqrt(r.norm2());
+            let norm = libm::sqrt(r.norm2(pairs));
             if norm <= balance.max(rounding(&u, &t)) {
-                let finite = u.shaft.iter().all(|z| z.re.is_finite() && z.im.is_finite())
-                    && u.pedestal.iter().all(|p| p.is_finite());
-                return finite.then_some(u);
+                return u.finite().then_some(u);
             }
-            let delta = self.static_newton_step(&r, &t, mu)?;
+            let delta = self.static_newton_step::<NL>(&r, &t, mu)?;
             let trial = Position {
                 shaft: core::array::from_fn(|i| u.shaft[i].sub(delta.shaft[i])),
-                pedestal: core::array::from_fn(|c| u.pedestal[c] - delta.pedestal[c]),
+                pedestals: core::array::from_fn(|j| {
+                    core::array::from_fn(|c| u.pedestals[j][c] - delta.pedestals[j][c])
+                }),
             };
             let trial = self.round_the_wall(&u, trial);
-            let (r_trial, t_trial) = self.static_residual(&trial, speed);
-            let ratio = libm::sqrt(r_trial.norm2()) / norm;
+            let (r_trial, t_trial) = self.static_residual::<NL>(&trial, speed);
+            let ratio = libm::sqrt(r_trial.norm2(pairs)) / norm;
             if ratio <= GROWTH_TAKEN {
                 mu *= (0.5 * ratio).clamp(0.1, 1.0);
                 (u, r, t) = (trial, r_trial, t_trial);
@@ -295,10 +357,16 @@ impl<const H: usize> Model<H> {
     /// two moves differ by that square only, so near the equilibrium the
     /// iteration converges as Newton's does.
     fn round_the_wall(&self, u: &Position<H>, mut trial: Position<H>) -> Position<H> {
-        let c = self.params.bearing.clearance;
-        // Left journal: shaft pair 0; right: pair 1, relative to the pedestal.
-        for (pair, on_pedestal) in [(0, false), (1, true)] {
-            let base = |p: &Position<H>| if on_pedestal { C::new(p.pedestal[0], p.pedestal[1]) } else { C::ZERO };
+        for b in &self.load.bearings {
+            let BearingForce::Film(film) = b.law else { continue };
+            let c = film.clearance;
+            let pair = b.journal / 2;
+            // The journal relative to its housing: a pedestal's, or the ground.
+            let pedestal = b.housing.map(|x| (x - self.load.pedestal_base) / 2);
+            let base = |p: &Position<H>| match pedestal {
+                Some(j) => C::new(p.pedestals[j][0], p.pedestals[j][1]),
+                None => C::ZERO,
+            };
             let (from, to) = (u.shaft[pair].sub(base(u)), trial.shaft[pair].sub(base(&trial)));
             let (r0, r1) = (libm::sqrt(from.norm2()), libm::sqrt(to.norm2()));
             if r0 < c || r1 == 0.0 {
