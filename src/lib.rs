@@ -14,13 +14,14 @@
 //! | rotor file | [`rotor`] (the schema read and checked, the rotor drawn) | `plot` |
 //! | model | [`full`] (the full-order shaft of a rotor file, its Rayleigh damping, the paper rotor's simulator layout) | `rotor`, `linear` |
 //! | reduction | [`reduction`] (Craig-Bampton, the lift back to the full model), [`codegen`] | `full`, `linear` |
-//! | analyses | [`study`] (linear rotors, mode-count study), [`linear_model`] (any rotor file's linear model: films linearised at the static equilibrium, modes) | `reduction`, `full`, `rotor`, `linear` |
+//! | analyses | [`core_model`] (any rotor file's model for the core's simulator), [`study`] (linear rotors, mode-count study), [`linear_model`] (any rotor file's linear model: films linearised at the static equilibrium, modes) | `reduction`, `full`, `rotor`, `linear` |
 //! | command line | [`cli`] | all of the above |
 //!
 //! `tests/layers.rs` checks this order.
 pub mod bands;
 pub mod cli;
 pub mod codegen;
+pub mod core_model;
 pub mod full;
 pub mod linear;
 pub mod linear_model;

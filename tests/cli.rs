@@ -470,3 +470,50 @@ fn modes_of_a_rotor_file() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("`bearing.clearance` describes the paper's rotor"));
 }
+
+/// `simulate --rotor`: a rotor file's run, its CSV columns named from its
+/// probes and rubs, the pictures of every probe.
+#[test]
+fn simulate_runs_a_rotor_file() {
+    let dir = scratch("simulate-rotor");
+    let out = rotorbed(&[
+        "simulate",
+        "--rotor",
+        "rotors/three-bearing.toml",
+        "--speed-rpm",
+        "3000",
+        "--duration",
+        "0.5",
+        "--settle",
+        "0.5",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let csv = std::fs::read_to_string(dir.join("outputs.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let expected = [
+        "time_s",
+        "speed_rpm",
+        "wheel1_x_m",
+        "wheel1_y_m",
+        "wheel2_x_m",
+        "wheel2_y_m",
+        "middle_x_m",
+        "middle_y_m",
+        "pedestal_right_x_m",
+        "pedestal_right_y_m",
+        "rotor_angle_rad",
+        "drive_torque_Nm",
+    ];
+    assert_eq!(header, expected);
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), 1600);
+    assert!(rows.iter().flatten().all(|v| v.is_finite()));
+    for probe in ["wheel1", "wheel2", "middle", "pedestal_right"] {
+        for kind in ["waveform", "orbit", "spectrum", "poincare"] {
+            assert_png(&dir.join(format!("{probe}_{kind}.png")));
+        }
+    }
+}

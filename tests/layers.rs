@@ -6,7 +6,7 @@
 use std::path::Path;
 
 /// Layer of each module: a module may use modules of strictly lower layers.
-const LAYERS: [(&str, u32); 11] = [
+const LAYERS: [(&str, u32); 12] = [
     ("linear", 0),
     ("signal", 0),
     ("plot", 0),
@@ -17,6 +17,7 @@ const LAYERS: [(&str, u32); 11] = [
     ("codegen", 4),
     ("study", 4),
     ("linear_model", 4),
+    ("core_model", 4),
     ("cli", 5),
 ];
 

@@ -45,10 +45,16 @@ pub struct Args {
     #[arg(long, default_value_t = DEFAULT_SETTLE_S, allow_negative_numbers = true)]
     pub settle: f64,
     /// Output folder (created): `outputs.csv` and, for `disk2` and
-    /// `journal_right`, `*_waveform.png`, `*_orbit.png`, `*_spectrum.png`,
-    /// `*_poincare.png`.
+    /// `journal_right` (with `--rotor`: for every probe of the file),
+    /// `*_waveform.png`, `*_orbit.png`, `*_spectrum.png`, `*_poincare.png`.
     #[arg(long)]
     pub out: PathBuf,
+    /// Rotor file (TOML, docs/rotor-file.md): run that rotor's reduced
+    /// model, its outputs named from its probes and rubs. `--faults`
+    /// switches its rubs and looseness; `--params` may set `gravity` and
+    /// `solver.*` only.
+    #[arg(long, value_name = "FILE.toml")]
+    pub rotor: Option<PathBuf>,
 }
 
 /// A recording at constant speed.
@@ -189,15 +195,38 @@ pub struct Summary {
 
 /// Analyses a location of a record: spectra, order peaks, Poincaré map.
 pub fn summarise(rec: &Record, loc: &Location) -> (Summary, Vec<(f64, f64)>) {
-    let (x, y) = (rec.column(loc.x), rec.column(loc.y));
-    let angle = rec.column(|o| o.rotor_angle);
-    let pts = poincare(&angle, &x, &y);
-    let size = orbit_size(&x, &y);
+    let trace = Trace {
+        time: &rec.time,
+        angle: &rec.column(|o| o.rotor_angle),
+        speed_rpm: rec.speed_rpm,
+        sample_rate_hz: rec.sample_rate_hz,
+    };
+    summarise_xy(&trace, &rec.column(loc.x), &rec.column(loc.y))
+}
+
+/// What every location of a record shares: sample times, rotor angle,
+/// speed and sample rate.
+pub struct Trace<'a> {
+    /// Simulation time of each sample, s.
+    pub time: &'a [f64],
+    /// Rotor angle at each sample, rad.
+    pub angle: &'a [f64],
+    /// Speed, rpm.
+    pub speed_rpm: f64,
+    /// Sample rate, Hz.
+    pub sample_rate_hz: f64,
+}
+
+/// [`summarise`] of the displacements `x`, `y` of a location.
+pub fn summarise_xy(trace: &Trace, x: &[f64], y: &[f64]) -> (Summary, Vec<(f64, f64)>) {
+    let (rec, angle) = (trace, trace.angle);
+    let pts = poincare(angle, x, y);
+    let size = orbit_size(x, y);
     let period = period_count(&pts, size, PERIOD_TOLERANCE);
     let s = Summary {
         motion: classify(&pts, size, RETURN_TOLERANCE, MAX_PERIOD),
-        peaks_x: order_peaks(&x, rec.sample_rate_hz, rec.speed_rpm),
-        peaks_y: order_peaks(&y, rec.sample_rate_hz, rec.speed_rpm),
+        peaks_x: order_peaks(x, rec.sample_rate_hz, rec.speed_rpm),
+        peaks_y: order_peaks(y, rec.sample_rate_hz, rec.speed_rpm),
         revolutions: pts.len(),
         period,
     };
@@ -208,10 +237,25 @@ const UM: f64 = 1e6;
 
 /// Draws the four pictures of one location into `dir`.
 pub fn pictures(dir: &Path, rec: &Record, loc: &Location, label: &str) -> Result<Summary, CliError> {
-    let (x, y) = (rec.column(loc.x), rec.column(loc.y));
-    let (summary, pts) = summarise(rec, loc);
+    let angle = rec.column(|o| o.rotor_angle);
+    let trace = Trace { time: &rec.time, angle: &angle, speed_rpm: rec.speed_rpm, sample_rate_hz: rec.sample_rate_hz };
+    pictures_xy(dir, &trace, (loc.stem, loc.name), &rec.column(loc.x), &rec.column(loc.y), label)
+}
+
+/// [`pictures`] of the displacements `x`, `y` of the location named
+/// `(file stem, name for people)`.
+pub fn pictures_xy(
+    dir: &Path,
+    trace: &Trace,
+    (stem, name): (&str, &str),
+    x: &[f64],
+    y: &[f64],
+    label: &str,
+) -> Result<Summary, CliError> {
+    let rec = trace;
+    let (summary, pts) = summarise_xy(trace, x, y);
     let f1 = rec.speed_rpm.abs() / 60.0;
-    let file = |kind: &str| dir.join(format!("{}_{kind}.png", loc.stem));
+    let file = |kind: &str| dir.join(format!("{stem}_{kind}.png"));
 
     // Time waveform: the last 20 revolutions (or the whole record).
     let n = rec.time.len();
@@ -226,12 +270,12 @@ pub fn pictures(dir: &Path, rec: &Record, loc: &Location, label: &str) -> Result
     line_chart(
         &file("waveform"),
         &Chart {
-            title: &format!("Time waveform, {}, {label} ({revs})", loc.name),
+            title: &format!("Time waveform, {name}, {label} ({revs})"),
             x_label: "time (s)",
             y_label: "displacement (µm)",
             series: vec![
-                Series::new("x (horizontal)", wave(&x), Style::Line),
-                Series::new("y (vertical)", wave(&y), Style::Line),
+                Series::new("x (horizontal)", wave(x), Style::Line),
+                Series::new("y (vertical)", wave(y), Style::Line),
             ],
             x_range: None,
             y_range: None,
@@ -240,12 +284,12 @@ pub fn pictures(dir: &Path, rec: &Record, loc: &Location, label: &str) -> Result
     )?;
 
     // Orbit with the once-per-revolution marks.
-    let orbit: Vec<_> = x.iter().zip(&y).map(|(a, b)| (a * UM, b * UM)).collect();
+    let orbit: Vec<_> = x.iter().zip(y).map(|(a, b)| (a * UM, b * UM)).collect();
     let marks: Vec<_> = pts.iter().map(|(a, b)| (a * UM, b * UM)).collect();
     line_chart(
         &file("orbit"),
         &Chart {
-            title: &format!("Orbit, {}, {label}", loc.name),
+            title: &format!("Orbit, {name}, {label}"),
             x_label: "x, horizontal (µm)",
             y_label: "y, vertical (µm)",
             series: vec![
@@ -259,8 +303,8 @@ pub fn pictures(dir: &Path, rec: &Record, loc: &Location, label: &str) -> Result
     )?;
 
     // Amplitude spectrum up to 5X (or 200 Hz at rest), below Nyquist.
-    let sx = amplitude_spectrum(&x, rec.sample_rate_hz);
-    let sy = amplitude_spectrum(&y, rec.sample_rate_hz);
+    let sx = amplitude_spectrum(x, rec.sample_rate_hz);
+    let sy = amplitude_spectrum(y, rec.sample_rate_hz);
     let f_max = if f1 > 0.0 { 5.0 * f1 } else { 200.0 }.min(0.5 * rec.sample_rate_hz);
     let spec = |s: &crate::signal::Spectrum| {
         s.freqs_hz
@@ -280,7 +324,7 @@ pub fn pictures(dir: &Path, rec: &Record, loc: &Location, label: &str) -> Result
     line_chart(
         &file("spectrum"),
         &Chart {
-            title: &format!("Amplitude spectrum, {}, {label} (Hann, {resolution:.2} Hz bins)", loc.name),
+            title: &format!("Amplitude spectrum, {name}, {label} (Hann, {resolution:.2} Hz bins)"),
             x_label: "frequency (Hz)",
             y_label: "amplitude (µm)",
             series: vec![
@@ -295,7 +339,7 @@ pub fn pictures(dir: &Path, rec: &Record, loc: &Location, label: &str) -> Result
     )?;
 
     // Poincaré map.
-    let title = format!("Poincaré map, {}, {label}", loc.name);
+    let title = format!("Poincaré map, {name}, {label}");
     if marks.is_empty() {
         message_picture(
             &file("poincare"),
@@ -341,6 +385,147 @@ pub fn faults_label(p: &Parameters) -> &'static str {
     }
 }
 
+/// The record of a rotor file's run: every probe's x and y, every rub's
+/// normal force and contact, the rotor angle and the drive torque at each
+/// sample.
+struct RotorRecord {
+    time: Vec<f64>,
+    probes: Vec<[Vec<f64>; 2]>,
+    rub_force: Vec<Vec<f64>>,
+    rub_contact: Vec<Vec<bool>>,
+    angle: Vec<f64>,
+    torque: Vec<f64>,
+}
+
+/// `rotorbed simulate --rotor FILE`.
+fn run_rotor(args: &Args, path: &Path, samples: usize) -> Result<(), CliError> {
+    use crate::core_model::core_model;
+    use crate::rotor::Rotor;
+    if args.run.model != ModelKind::Reduced {
+        return Err(
+            "--rotor runs the rotor's reduced model; its full-order simulator is not part of this command".into()
+        );
+    }
+    let mut rotor = Rotor::from_file(path).map_err(|e| e.to_string())?;
+    if let Some(f) = args.run.faults {
+        let (loose, rub) = match f {
+            Faults::None => (false, false),
+            Faults::Looseness => (true, false),
+            Faults::Rub => (false, true),
+            Faults::Both => (true, true),
+        };
+        rotor.rubs.iter_mut().for_each(|r| r.enabled &= rub);
+        rotor.pedestals.iter_mut().filter_map(|p| p.looseness.as_mut()).for_each(|l| l.enabled &= loose);
+    }
+    let mut params = super::rotor_run_parameters(args.run.params.as_deref())?;
+    params.initial_speed = args.speed_rpm * RPM;
+    let model = core_model(&rotor, &params)?;
+    let (probes, rubs) = (model.probes.clone(), model.rubs.clone());
+    let (speed, settle, rate) = (args.speed_rpm, args.settle, args.sample_rate);
+    let started = std::time::Instant::now();
+    let rec = with_big_stack(move || -> Result<RotorRecord, CliError> {
+        let mut sim = model.simulator()?;
+        let dt = 1.0 / rate;
+        let at = |e: rotorbed_core::StepError| format!("at {speed} rpm: {e}");
+        let settle_samples = (settle * rate).round() as usize;
+        for _ in 0..settle_samples {
+            sim.step(dt, speed * RPM).map_err(at)?;
+        }
+        let n = sim.readings();
+        let mut rec = RotorRecord {
+            time: Vec::with_capacity(samples),
+            probes: vec![[Vec::with_capacity(samples), Vec::with_capacity(samples)]; n.probes.len()],
+            rub_force: vec![Vec::with_capacity(samples); n.rub_force.len()],
+            rub_contact: vec![Vec::with_capacity(samples); n.rub_force.len()],
+            angle: Vec::with_capacity(samples),
+            torque: Vec::with_capacity(samples),
+        };
+        let t0 = settle_samples as f64 * dt;
+        for k in 1..=samples {
+            sim.step(dt, speed * RPM).map_err(at)?;
+            let r = sim.readings();
+            rec.time.push(t0 + k as f64 * dt);
+            for (c, p) in rec.probes.iter_mut().zip(&r.probes) {
+                c[0].push(p[0]);
+                c[1].push(p[1]);
+            }
+            for (c, f) in rec.rub_force.iter_mut().zip(&r.rub_force) {
+                c.push(*f);
+            }
+            for (c, f) in rec.rub_contact.iter_mut().zip(&r.rub_contact) {
+                c.push(*f);
+            }
+            let o = sim.outputs();
+            rec.angle.push(o.rotor_angle);
+            rec.torque.push(o.drive_torque);
+        }
+        Ok(rec)
+    })?;
+    let wall = started.elapsed().as_secs_f64();
+
+    let csv = args.out.join("outputs.csv");
+    {
+        let io = |e: std::io::Error| format!("cannot write {}: {e}", csv.display());
+        let mut out = std::io::BufWriter::new(std::fs::File::create(&csv).map_err(io)?);
+        let mut header = vec!["time_s".to_string(), "speed_rpm".to_string()];
+        for p in &probes {
+            header.extend([format!("{p}_x_m"), format!("{p}_y_m")]);
+        }
+        for r in &rubs {
+            header.extend([format!("{r}_normal_force_N"), format!("{r}_contact")]);
+        }
+        header.extend(["rotor_angle_rad".to_string(), "drive_torque_Nm".to_string()]);
+        writeln!(out, "{}", header.join(",")).map_err(io)?;
+        for k in 0..rec.time.len() {
+            let mut row = format!("{:.6},{}", rec.time[k], args.speed_rpm);
+            for c in &rec.probes {
+                row.push_str(&format!(",{:e},{:e}", c[0][k], c[1][k]));
+            }
+            for (f, c) in rec.rub_force.iter().zip(&rec.rub_contact) {
+                row.push_str(&format!(",{:e},{}", f[k], c[k] as u8));
+            }
+            row.push_str(&format!(",{:e},{:e}", rec.angle[k], rec.torque[k]));
+            writeln!(out, "{row}").map_err(io)?;
+        }
+        out.flush().map_err(io)?;
+    }
+    let label = format!("{} rpm, rotor {}", args.speed_rpm, rotor.name);
+    say!("{label}: settled {} s, recorded {} s at {} Hz in {wall:.1} s of wall time", args.settle, args.duration, rate);
+    say!("wrote {}", csv.display());
+    let trace = Trace { time: &rec.time, angle: &rec.angle, speed_rpm: args.speed_rpm, sample_rate_hz: rate };
+    say!(
+        "{:<16} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11}  motion",
+        "probe",
+        "1/2X x um",
+        "1X x um",
+        "2X x um",
+        "1/2X y um",
+        "1X y um",
+        "2X y um"
+    );
+    for (name, c) in probes.iter().zip(&rec.probes) {
+        let s = pictures_xy(&args.out, &trace, (name, name), &c[0], &c[1], &label)?;
+        say!(
+            "{:<16} {:>11.3} {:>11.3} {:>11.3} {:>11.3} {:>11.3} {:>11.3}  {}",
+            name,
+            s.peaks_x[0] * UM,
+            s.peaks_x[1] * UM,
+            s.peaks_x[2] * UM,
+            s.peaks_y[0] * UM,
+            s.peaks_y[1] * UM,
+            s.peaks_y[2] * UM,
+            s.motion.label()
+        );
+    }
+    for (name, f) in rubs.iter().zip(&rec.rub_force) {
+        let touching = f.iter().filter(|&&v| v > 0.0).count();
+        let peak = f.iter().fold(0.0_f64, |a, &b| a.max(b));
+        say!("rub {name}: in contact {touching} of {} samples, largest normal force {peak:.3} N", f.len());
+    }
+    say!("wrote the pictures to {}", args.out.display());
+    Ok(())
+}
+
 /// Runs `rotorbed simulate`.
 pub fn run(args: &Args) -> Result<(), CliError> {
     check_speed(args.speed_rpm, "--speed-rpm")?;
@@ -361,6 +546,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             "--duration {} s gives {samples} samples at {} Hz; at most 5e7",
             args.duration, args.sample_rate
         ));
+    }
+    if let Some(path) = &args.rotor {
+        std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
+        return run_rotor(args, path, samples);
     }
     let params = run_parameters(args.run.params.as_deref(), args.run.faults, args.speed_rpm)?;
     std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;

@@ -1,0 +1,274 @@
+//! The core's model of any rotor file: its reduced shaft as a
+//! [`RotorModel`] of one plane's matrices and its [`Layout`] (bearings,
+//! pedestals, rubs, unbalances, probes in the model's coordinates), padded
+//! to a size the harness is compiled for, so that the core's own step runs
+//! it ([`GeneralSimulator`]).
+//!
+//! ## Padding
+//! The core's sizes are constants: a rotor of `H` shaft pairs, `P`
+//! nonlinear shaft pairs and `Q` pedestals runs in a simulator compiled for
+//! `H_MAX ≥ H`, `P_MAX ≥ P`, `Q_MAX ≥ Q` with the difference made of
+//! uncoupled unit oscillators that nothing excites: shaft pairs of unit
+//! mass and stiffness with no gyroscopic coupling and no weight, and
+//! pedestals of negligible mass (1e-30 kg: no weight to speak of) on a unit
+//! spring that no bearing sits on. They stay at rest, exactly (their forces
+//! and states are zeros), and cost only the arithmetic of their size.
+
+use nalgebra::{SMatrix, SVector};
+use rotorbed_core::elements::ShaftElement;
+use rotorbed_core::forces::looseness::Looseness;
+use rotorbed_core::forces::oil_film::ShortBearing;
+use rotorbed_core::forces::rub::Rub;
+use rotorbed_core::layout::{self, Bearing, BearingLaw as CoreLaw, CasingCentre as CoreCentre, Coefficients, Layout};
+use rotorbed_core::layout::{Pedestal as CorePedestal, Probe, RubSite, Unbalance};
+use rotorbed_core::params::Parameters;
+use rotorbed_core::{RotorModel, Simulator};
+
+use crate::full::FullShaft;
+use crate::reduction::Reduction;
+use crate::rotor::{BearingLaw, CasingCentre, Damping, ProbeAt, Rotor};
+
+/// Shaft pairs of the compiled general simulator.
+pub const H_MAX: usize = 32;
+/// Nonlinear shaft pairs it holds.
+pub const P_MAX: usize = layout::MAX_BEARINGS + layout::MAX_RUBS;
+/// Pedestals it holds.
+pub const Q_MAX: usize = layout::MAX_PEDESTALS;
+/// Its coordinates, `2(H + Q)`.
+pub const N_MAX: usize = 2 * (H_MAX + Q_MAX);
+/// Its nonlinear coordinates, `2(P + Q)`.
+pub const NL_MAX: usize = 2 * (P_MAX + Q_MAX);
+
+/// The simulator of any rotor file that fits the compiled sizes.
+pub type GeneralSimulator = Simulator<N_MAX, H_MAX, NL_MAX>;
+
+/// A rotor file's model for the core, and the run parameters it implies.
+pub struct CoreModel {
+    /// The shaft, padded.
+    pub rotor: &'static RotorModel<H_MAX>,
+    /// The layout, padded.
+    pub layout: Layout,
+    /// The run's parameters (the Rayleigh ratios of the file's damping).
+    pub params: Parameters,
+    /// The probes' names, in the layout's order.
+    pub probes: Vec<String>,
+    /// The rubs' names, in the layout's order.
+    pub rubs: Vec<String>,
+}
+
+fn sizes_error(what: &str, n: usize, max: usize) -> String {
+    format!("the rotor has {n} {what}: the simulator is compiled for at most {max}")
+}
+
+/// The core's model of `rotor`'s reduction, with the run's values of
+/// `run` (gravity, initial speed, solver).
+pub fn core_model(rotor: &Rotor, run: &Parameters) -> Result<CoreModel, String> {
+    let full = FullShaft::of(rotor);
+    let red = Reduction::of_rotor(&full, rotor);
+    let boundary = rotor.boundary_nodes();
+    let nonlinear = rotor.nonlinear_nodes();
+    let (p, q) = (nonlinear.len(), rotor.pedestals.len());
+    let h = red.len() / 2;
+    if h > H_MAX {
+        return Err(sizes_error("reduced shaft pairs", h, H_MAX));
+    }
+    if p > P_MAX {
+        return Err(sizes_error("nodes with a bearing or a rub", p, P_MAX));
+    }
+    if q > Q_MAX {
+        return Err(sizes_error("pedestals", q, Q_MAX));
+    }
+    for (what, n, max) in [
+        ("bearings", rotor.bearings.len(), layout::MAX_BEARINGS),
+        ("rubs", rotor.rubs.len(), layout::MAX_RUBS),
+        ("probes", rotor.probes.len(), layout::MAX_PROBES),
+    ] {
+        if n > max {
+            return Err(sizes_error(what, n, max));
+        }
+    }
+    // The padded shaft's pairs: the P nonlinear pairs (the reduction's
+    // first, its boundary starts with the nonlinear nodes), P_MAX − P
+    // dummies, the rest of the reduction's pairs, dummies to H_MAX.
+    let slot = |k: usize| if k < p { k } else { k + (P_MAX - p) };
+    let mut model = Box::new(RotorModel {
+        mass: SMatrix::<f64, H_MAX, H_MAX>::identity(),
+        stiffness: SMatrix::<f64, H_MAX, H_MAX>::identity(),
+        gyroscopic: SMatrix::zeros(),
+        weight_per_g: SVector::zeros(),
+        rayleigh_omega: full.rayleigh_omega(),
+        polar_inertia: rotor.shaft_elements().iter().map(ShaftElement::polar_inertia).sum::<f64>()
+            + rotor.discs.iter().map(|d| d.element.polar_inertia).sum::<f64>(),
+        disc1: [0, 0],
+        disc2: [0, 0],
+    });
+    let scale = red.stiffness.amax().max(red.mass.amax()).max(red.gyroscopic.amax());
+    let same = |a: f64, b: f64| (a - b).abs() <= 1e-9 * scale;
+    for i in 0..h {
+        for j in 0..h {
+            let (si, sj) = (slot(i), slot(j));
+            let (x, y) = ((2 * i, 2 * j), (2 * i + 1, 2 * j + 1));
+            model.mass[(si, sj)] = red.mass[x];
+            model.stiffness[(si, sj)] = red.stiffness[x];
+            model.gyroscopic[(si, sj)] = red.gyroscopic[(2 * i, 2 * j + 1)];
+            let g_yx = red.gyroscopic[(2 * i + 1, 2 * j)];
+            let isotropic = same(red.mass[x], red.mass[y])
+                && same(red.stiffness[x], red.stiffness[y])
+                && same(g_yx, -red.gyroscopic[(2 * i, 2 * j + 1)]);
+            if !isotropic {
+                return Err("the reduced shaft is not isotropic (the planes differ)".into());
+            }
+        }
+        model.weight_per_g[slot(i)] = red.weight_per_g[2 * i + 1];
+    }
+    let model: &'static RotorModel<H_MAX> = Box::leak(model);
+
+    // Model coordinates: shaft pair k at model pair k (k < P_MAX) or k + Q_MAX.
+    let pairs = |k: usize| if k < P_MAX { k } else { k + Q_MAX };
+    let x_of_node = |node: usize| -> usize {
+        let b = boundary.iter().position(|&n| n == node).expect("a layout's node is on the boundary");
+        2 * pairs(slot(b))
+    };
+    let pedestal_x = |j: usize| 2 * (P_MAX + j);
+    let byte = |i: usize| u8::try_from(i).expect("coordinates fit a byte");
+
+    let mut coefficients = heapless::Vec::<Coefficients, { layout::MAX_COEFFICIENTS }>::new();
+    let mut bearings = heapless::Vec::new();
+    for b in &rotor.bearings {
+        let law = match &b.law {
+            BearingLaw::Film(film) => CoreLaw::Film(ShortBearing::from(film)),
+            BearingLaw::Linear { table, .. } => {
+                let first = coefficients.len();
+                for c in table {
+                    coefficients
+                        .push(Coefficients { speed: c.speed, stiffness: c.stiffness, damping: c.damping })
+                        .map_err(|_| {
+                            sizes_error("rows of linear coefficients", first + table.len(), layout::MAX_COEFFICIENTS)
+                        })?;
+                }
+                CoreLaw::Linear { first: byte(first), count: byte(table.len()) }
+            }
+        };
+        let journal = nonlinear.iter().position(|&n| n == b.node).expect("a bearing's node is nonlinear");
+        let _ = bearings.push(Bearing { journal: byte(journal), pedestal: b.pedestal.map(byte), law });
+    }
+    let mut pedestals = heapless::Vec::new();
+    for ped in &rotor.pedestals {
+        let (loose, bolt, gap) = match ped.looseness {
+            Some(l) => (l.enabled, l.bolt_stiffness, l.gap),
+            None => (false, ped.stiffness[1], 0.0),
+        };
+        let support = Looseness { foundation_stiffness: ped.stiffness[1], bolt_stiffness: bolt, gap };
+        let _ = pedestals.push(CorePedestal {
+            mass: ped.mass,
+            damping: ped.damping,
+            stiffness_x: ped.stiffness[0],
+            support,
+            loose,
+        });
+    }
+    for _ in q..Q_MAX {
+        let unit = Looseness { foundation_stiffness: 1.0, bolt_stiffness: 1.0, gap: 0.0 };
+        let _ = pedestals.push(CorePedestal {
+            mass: 1e-30,
+            damping: [0.0; 2],
+            stiffness_x: 1.0,
+            support: unit,
+            loose: false,
+        });
+    }
+    // The rigid casing (at most one) is the first rub.
+    let rigid: Vec<usize> = (0..rotor.rubs.len()).filter(|&r| rotor.rubs[r].tolerance.is_finite()).collect();
+    if rigid.len() > 1 {
+        return Err(format!(
+            "the rotor has {} rigid casings: the simulator takes one (the others compliant)",
+            rigid.len()
+        ));
+    }
+    let mut order: Vec<usize> = rigid.clone();
+    order.extend((0..rotor.rubs.len()).filter(|r| !rigid.contains(r)));
+    let mut rubs = heapless::Vec::new();
+    for &r in &order {
+        let rub = &rotor.rubs[r];
+        let pair = nonlinear.iter().position(|&n| n == rub.node).expect("a rub's node is nonlinear");
+        let centre = match rub.centre {
+            CasingCentre::Auto { reference_speed } => CoreCentre::Auto(reference_speed),
+            CasingCentre::Fixed(xy) => CoreCentre::Fixed(xy),
+        };
+        let law =
+            Rub { clearance: rub.clearance, stiffness: rub.stiffness, friction: rub.friction, disc_radius: rub.radius };
+        let _ = rubs.push(RubSite { pair: byte(pair), rub: law, enabled: rub.enabled, centre });
+    }
+    let rub_tolerance = rigid.first().map_or(f64::INFINITY, |&r| rotor.rubs[r].tolerance);
+    // Unbalances of one magnitude and phase share a group.
+    let mut unbalances: heapless::Vec<Unbalance, { layout::MAX_UNBALANCES }> = heapless::Vec::new();
+    for u in &rotor.unbalances {
+        let phase = if u.phase == 0.0 { [1.0, 0.0] } else { [u.phase.cos(), u.phase.sin()] };
+        let x = byte(x_of_node(u.node));
+        match unbalances.iter_mut().find(|g| g.magnitude == u.magnitude && g.phase == phase && !g.coordinates.is_full())
+        {
+            Some(g) => {
+                let _ = g.coordinates.push(x);
+            }
+            None => {
+                let mut coordinates = heapless::Vec::new();
+                let _ = coordinates.push(x);
+                unbalances
+                    .push(Unbalance { magnitude: u.magnitude, phase, coordinates })
+                    .map_err(|_| sizes_error("distinct unbalances", rotor.unbalances.len(), layout::MAX_UNBALANCES))?;
+            }
+        }
+    }
+    let mut probes = heapless::Vec::new();
+    for pr in &rotor.probes {
+        let coordinates: Vec<usize> = match &pr.at {
+            ProbeAt::Nodes(nodes) => nodes.iter().map(|&n| x_of_node(n)).collect(),
+            ProbeAt::Pedestal(j) => vec![pedestal_x(*j)],
+        };
+        if coordinates.len() > layout::MAX_PROBE_NODES {
+            return Err(sizes_error(
+                &format!("nodes in probe {}", pr.name),
+                coordinates.len(),
+                layout::MAX_PROBE_NODES,
+            ));
+        }
+        let _ = probes.push(Probe { coordinates: coordinates.into_iter().map(byte).collect() });
+    }
+    let layout = Layout {
+        nonlinear_pairs: byte(P_MAX),
+        bearings,
+        coefficients,
+        pedestals,
+        rubs,
+        rub_tolerance,
+        unbalances,
+        probes,
+    };
+    let mut params = *run;
+    match rotor.damping {
+        Damping::Rayleigh { xi, .. } => (params.rayleigh_xi1, params.rayleigh_xi2) = (xi[0], xi[1]),
+        // ξ(ω) = α/(2ω) + βω/2 at the two reference frequencies.
+        Damping::Coefficients { alpha, beta } => {
+            let [w1, w2] = model.rayleigh_omega;
+            params.rayleigh_xi1 = alpha / (2.0 * w1) + beta * w1 / 2.0;
+            params.rayleigh_xi2 = alpha / (2.0 * w2) + beta * w2 / 2.0;
+        }
+    }
+    Ok(CoreModel {
+        rotor: model,
+        layout,
+        params,
+        probes: rotor.probes.iter().map(|p| p.name.clone()).collect(),
+        rubs: order.iter().map(|&r| rotor.rubs[r].name.clone()).collect(),
+    })
+}
+
+impl CoreModel {
+    /// The simulator of this model, at rest in its static equilibrium at
+    /// `params.initial_speed`.
+    pub fn simulator(&self) -> Result<Box<GeneralSimulator>, String> {
+        GeneralSimulator::with_layout(self.params, self.rotor, self.layout.clone())
+            .map(Box::new)
+            .map_err(|e| e.to_string())
+    }
+}
