@@ -14,7 +14,7 @@
 //! spring that no bearing sits on. They stay at rest, exactly (their forces
 //! and states are zeros), and cost only the arithmetic of their size.
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 use rotorbed_core::elements::ShaftElement;
 use rotorbed_core::forces::looseness::Looseness;
 use rotorbed_core::forces::oil_film::ShortBearing;
@@ -39,13 +39,20 @@ pub const N_MAX: usize = 2 * (H_MAX + Q_MAX);
 /// Its nonlinear coordinates, `2(P + Q)`.
 pub const NL_MAX: usize = 2 * (P_MAX + Q_MAX);
 
-/// The simulator of any rotor file that fits the compiled sizes.
+/// The simulator of any rotor file's reduction that fits the compiled sizes.
 pub type GeneralSimulator = Simulator<N_MAX, H_MAX, NL_MAX>;
 
-/// A rotor file's model for the core, and the run parameters it implies.
-pub struct CoreModel {
+/// Shaft pairs of the compiled full-order simulator (64 nodes).
+pub const H_FULL_MAX: usize = 128;
+/// The full-order simulator of a rotor file, for the validation of its
+/// reduction.
+pub type FullGeneralSimulator = Simulator<{ 2 * (H_FULL_MAX + Q_MAX) }, H_FULL_MAX, NL_MAX>;
+
+/// A rotor file's model for the core (`HM` shaft pairs, padded), and the
+/// run parameters it implies.
+pub struct CoreModel<const HM: usize> {
     /// The shaft, padded.
-    pub rotor: &'static RotorModel<H_MAX>,
+    pub rotor: &'static RotorModel<HM>,
     /// The layout, padded.
     pub layout: Layout,
     /// The run's parameters (the Rayleigh ratios of the file's damping).
@@ -60,17 +67,89 @@ fn sizes_error(what: &str, n: usize, max: usize) -> String {
     format!("the rotor has {n} {what}: the simulator is compiled for at most {max}")
 }
 
+/// A shaft for the core: its matrices, and which of its coordinates make
+/// each pair (x in one plane, the same DOF in the other with its sign),
+/// the nonlinear nodes' translations first, in [`Rotor::nonlinear_nodes`]'
+/// order.
+struct Shaft<'a> {
+    mass: &'a DMatrix<f64>,
+    stiffness: &'a DMatrix<f64>,
+    gyroscopic: &'a DMatrix<f64>,
+    weight_per_g: &'a DVector<f64>,
+    /// Each pair's x-plane and y-plane coordinate and the y one's sign.
+    pairs: Vec<(usize, usize, f64)>,
+    /// The pair of each shaft node's translation, where it has one.
+    node_pair: Vec<Option<usize>>,
+}
+
+/// The shaft of the reduction: boundary translations (the nonlinear nodes
+/// first) and mode twins, x then y in each pair.
+fn reduced_shaft<'a>(rotor: &Rotor, red: &'a Reduction) -> Shaft<'a> {
+    let boundary = rotor.boundary_nodes();
+    Shaft {
+        mass: &red.mass,
+        stiffness: &red.stiffness,
+        gyroscopic: &red.gyroscopic,
+        weight_per_g: &red.weight_per_g,
+        pairs: (0..red.len() / 2).map(|i| (2 * i, 2 * i + 1, 1.0)).collect(),
+        node_pair: (0..rotor.n_nodes()).map(|n| boundary.iter().position(|&b| b == n)).collect(),
+    }
+}
+
+/// The full-order shaft: every node's `(x, y)` and `(θy, −θx)` (the same
+/// DOF in the x–z and the y–z plane), the nonlinear nodes' translations
+/// first, then every node's pairs in order.
+fn full_shaft<'a>(rotor: &Rotor, full: &'a FullShaft) -> Shaft<'a> {
+    let nonlinear = rotor.nonlinear_nodes();
+    let mut pairs: Vec<(usize, usize, f64)> = nonlinear.iter().map(|&n| (4 * n, 4 * n + 1, 1.0)).collect();
+    let mut node_pair: Vec<Option<usize>> = vec![None; rotor.n_nodes()];
+    for (k, &n) in nonlinear.iter().enumerate() {
+        node_pair[n] = Some(k);
+    }
+    for n in 0..rotor.n_nodes() {
+        if node_pair[n].is_none() {
+            node_pair[n] = Some(pairs.len());
+            pairs.push((4 * n, 4 * n + 1, 1.0));
+        }
+        pairs.push((4 * n + 3, 4 * n + 2, -1.0));
+    }
+    Shaft {
+        mass: &full.mass,
+        stiffness: &full.stiffness,
+        gyroscopic: &full.gyroscopic,
+        weight_per_g: &full.weight_per_g,
+        pairs,
+        node_pair,
+    }
+}
+
 /// The core's model of `rotor`'s reduction, with the run's values of
 /// `run` (gravity, initial speed, solver).
-pub fn core_model(rotor: &Rotor, run: &Parameters) -> Result<CoreModel, String> {
+pub fn core_model(rotor: &Rotor, run: &Parameters) -> Result<CoreModel<H_MAX>, String> {
     let full = FullShaft::of(rotor);
     let red = Reduction::of_rotor(&full, rotor);
-    let boundary = rotor.boundary_nodes();
+    build(rotor, run, &full, &reduced_shaft(rotor, &red), "reduced shaft pairs")
+}
+
+/// The core's model of `rotor`'s full-order shaft (every node), for the
+/// validation of its reduction.
+pub fn full_core_model(rotor: &Rotor, run: &Parameters) -> Result<CoreModel<H_FULL_MAX>, String> {
+    let full = FullShaft::of(rotor);
+    build(rotor, run, &full, &full_shaft(rotor, &full), "full-order shaft pairs")
+}
+
+fn build<const HM: usize>(
+    rotor: &Rotor,
+    run: &Parameters,
+    full: &FullShaft,
+    shaft: &Shaft,
+    what: &str,
+) -> Result<CoreModel<HM>, String> {
     let nonlinear = rotor.nonlinear_nodes();
     let (p, q) = (nonlinear.len(), rotor.pedestals.len());
-    let h = red.len() / 2;
-    if h > H_MAX {
-        return Err(sizes_error("reduced shaft pairs", h, H_MAX));
+    let h = shaft.pairs.len();
+    if h + P_MAX - p > HM {
+        return Err(sizes_error(what, h, HM - (P_MAX - p)));
     }
     if p > P_MAX {
         return Err(sizes_error("nodes with a bearing or a rub", p, P_MAX));
@@ -87,13 +166,12 @@ pub fn core_model(rotor: &Rotor, run: &Parameters) -> Result<CoreModel, String> 
             return Err(sizes_error(what, n, max));
         }
     }
-    // The padded shaft's pairs: the P nonlinear pairs (the reduction's
-    // first, its boundary starts with the nonlinear nodes), P_MAX − P
-    // dummies, the rest of the reduction's pairs, dummies to H_MAX.
+    // The padded shaft's pairs: the P nonlinear pairs, P_MAX − P dummies,
+    // the rest of the shaft's pairs, dummies to HM.
     let slot = |k: usize| if k < p { k } else { k + (P_MAX - p) };
     let mut model = Box::new(RotorModel {
-        mass: SMatrix::<f64, H_MAX, H_MAX>::identity(),
-        stiffness: SMatrix::<f64, H_MAX, H_MAX>::identity(),
+        mass: SMatrix::<f64, HM, HM>::identity(),
+        stiffness: SMatrix::<f64, HM, HM>::identity(),
         gyroscopic: SMatrix::zeros(),
         weight_per_g: SVector::zeros(),
         rayleigh_omega: full.rayleigh_omega(),
@@ -102,31 +180,29 @@ pub fn core_model(rotor: &Rotor, run: &Parameters) -> Result<CoreModel, String> 
         disc1: [0, 0],
         disc2: [0, 0],
     });
-    let scale = red.stiffness.amax().max(red.mass.amax()).max(red.gyroscopic.amax());
+    let scale = shaft.stiffness.amax().max(shaft.mass.amax()).max(shaft.gyroscopic.amax());
     let same = |a: f64, b: f64| (a - b).abs() <= 1e-9 * scale;
-    for i in 0..h {
-        for j in 0..h {
-            let (si, sj) = (slot(i), slot(j));
-            let (x, y) = ((2 * i, 2 * j), (2 * i + 1, 2 * j + 1));
-            model.mass[(si, sj)] = red.mass[x];
-            model.stiffness[(si, sj)] = red.stiffness[x];
-            model.gyroscopic[(si, sj)] = red.gyroscopic[(2 * i, 2 * j + 1)];
-            let g_yx = red.gyroscopic[(2 * i + 1, 2 * j)];
-            let isotropic = same(red.mass[x], red.mass[y])
-                && same(red.stiffness[x], red.stiffness[y])
-                && same(g_yx, -red.gyroscopic[(2 * i, 2 * j + 1)]);
+    for (i, &(xi, yi, si)) in shaft.pairs.iter().enumerate() {
+        for (j, &(xj, yj, sj)) in shaft.pairs.iter().enumerate() {
+            let (a, b) = (slot(i), slot(j));
+            model.mass[(a, b)] = shaft.mass[(xi, xj)];
+            model.stiffness[(a, b)] = shaft.stiffness[(xi, xj)];
+            model.gyroscopic[(a, b)] = sj * shaft.gyroscopic[(xi, yj)];
+            let isotropic = same(si * sj * shaft.mass[(yi, yj)], shaft.mass[(xi, xj)])
+                && same(si * sj * shaft.stiffness[(yi, yj)], shaft.stiffness[(xi, xj)])
+                && same(si * shaft.gyroscopic[(yi, xj)], -sj * shaft.gyroscopic[(xi, yj)]);
             if !isotropic {
-                return Err("the reduced shaft is not isotropic (the planes differ)".into());
+                return Err("the shaft is not isotropic (its planes differ)".into());
             }
         }
-        model.weight_per_g[slot(i)] = red.weight_per_g[2 * i + 1];
+        model.weight_per_g[slot(i)] = si * shaft.weight_per_g[yi];
     }
-    let model: &'static RotorModel<H_MAX> = Box::leak(model);
+    let model: &'static RotorModel<HM> = Box::leak(model);
 
     // Model coordinates: shaft pair k at model pair k (k < P_MAX) or k + Q_MAX.
     let pairs = |k: usize| if k < P_MAX { k } else { k + Q_MAX };
     let x_of_node = |node: usize| -> usize {
-        let b = boundary.iter().position(|&n| n == node).expect("a layout's node is on the boundary");
+        let b = shaft.node_pair[node].expect("a layout's node is on the boundary");
         2 * pairs(slot(b))
     };
     let pedestal_x = |j: usize| 2 * (P_MAX + j);
@@ -263,11 +339,22 @@ pub fn core_model(rotor: &Rotor, run: &Parameters) -> Result<CoreModel, String> 
     })
 }
 
-impl CoreModel {
+impl CoreModel<H_MAX> {
     /// The simulator of this model, at rest in its static equilibrium at
     /// `params.initial_speed`.
     pub fn simulator(&self) -> Result<Box<GeneralSimulator>, String> {
         GeneralSimulator::with_layout(self.params, self.rotor, self.layout.clone())
+            .map(Box::new)
+            .map_err(|e| e.to_string())
+    }
+}
+
+impl CoreModel<H_FULL_MAX> {
+    /// The full-order simulator of this model, at rest in its static
+    /// equilibrium at `params.initial_speed` (large: run it on a thread
+    /// with a big stack).
+    pub fn simulator(&self) -> Result<Box<FullGeneralSimulator>, String> {
+        FullGeneralSimulator::with_layout(self.params, self.rotor, self.layout.clone())
             .map(Box::new)
             .map_err(|e| e.to_string())
     }

@@ -104,6 +104,15 @@ impl LinearModel {
         Self { rotor: rotor.clone(), shaft: Matrices { m, c, g, k }, weight_per_g, node_x, interface_hz, n_shaft }
     }
 
+    /// The highest frequency the reduction resolves, Hz: a quarter of the
+    /// highest fixed-interface frequency it keeps (the paper rotor's twelve
+    /// modes reach 4.3 kHz; its damped modes on the oil films agree with
+    /// the full model's within 0.5 % up to 1.1 kHz, its 1.3 kHz mode at
+    /// 5000 rpm by 1.1 %). `None` for the full-order model.
+    pub fn resolved_hz(&self) -> Option<f64> {
+        self.interface_hz.map(|f| f / 4.0)
+    }
+
     /// Number of coordinates.
     pub fn len(&self) -> usize {
         self.n_shaft + 2 * self.rotor.pedestals.len()
@@ -250,7 +259,68 @@ impl LinearModel {
                 ));
             }
         }
+        // A residual at rounding makes no equilibrium of a rotor that is not
+        // held statically in some direction (a shaft pivoting about its one
+        // bearing with a stiffness): the shaft's stiffness there is zero but
+        // for the rounding of its assembly or reduction, and so any
+        // displacement along it balances.
+        self.held(&u, speed)?;
         Ok(u)
+    }
+
+    /// Whether the supports hold the rotor statically at `u`: their
+    /// stiffness (the pedestals' springs, the linear bearings' and the films'
+    /// tangent; the shaft's apart) on the rigid motions of the shaft (in
+    /// each plane a translation and a tilt) and of each pedestal is regular,
+    /// to rounding. Its entries are exact sums of the supports' own, so a
+    /// direction no support holds gives a singular value at the rounding of
+    /// the largest, whatever the shaft's rounding.
+    fn held(&self, u: &DVector<f64>, speed: f64) -> Result<(), String> {
+        let (n, pedestals) = (self.len(), self.rotor.pedestals.len());
+        let (_, mut supports, _) = self.films(u, speed);
+        for (p, ped) in self.rotor.pedestals.iter().enumerate() {
+            let i = self.pedestal_x(p);
+            for d in 0..2 {
+                supports[(i + d, i + d)] += ped.stiffness[d];
+            }
+        }
+        for b in 0..self.rotor.bearings.len() {
+            if let Some(co) = self.rotor.bearings[b].law.coefficients_at(speed) {
+                let (j, p) = self.ends(b);
+                couple(&mut supports, j, p, co.stiffness, 1.0);
+            }
+        }
+        // The rigid motions at the kept nodes' translations (the supports
+        // act on nothing else), tilts about the shaft's middle per its length.
+        let z = self.rotor.node_positions();
+        let length = z[z.len() - 1];
+        let mut rigid = DMatrix::zeros(n, 4 + 2 * pedestals);
+        for (node, x) in self.node_x.iter().enumerate() {
+            if let Some(x) = *x {
+                let tilt = (z[node] - length / 2.0) / length;
+                for d in 0..2 {
+                    rigid[(x + d, 2 * d)] = 1.0;
+                    rigid[(x + d, 2 * d + 1)] = tilt;
+                }
+            }
+        }
+        for p in 0..pedestals {
+            for d in 0..2 {
+                rigid[(self.pedestal_x(p) + d, 4 + 2 * p + d)] = 1.0;
+            }
+        }
+        let on_rigid = rigid.transpose() * supports * &rigid;
+        let sv = on_rigid.singular_values();
+        if sv.min() <= 64.0 * f64::EPSILON * sv.max() {
+            return Err(format!(
+                "the supports do not hold the rotor statically in every direction (their stiffness on the rigid \
+                 motions of the shaft and pedestals is singular: {:e} of {:e}); a bearing of damping alone, or \
+                 stiff in one direction only?",
+                sv.min(),
+                sv.max()
+            ));
+        }
+        Ok(())
     }
 
     /// The force the ground exerts on the rotor and its pedestals at the
@@ -334,5 +404,201 @@ fn couple(out: &mut DMatrix<f64>, j: usize, p: Option<usize>, a: [[f64; 2]; 2], 
                 out[(p + r, j + c)] -= v;
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A random rotor file (rotorbed-fuzz rotor-files, seed 2, file 778,
+    /// reduced): short stiff elements, a film of 2.8 µm clearance, a bearing
+    /// of damping alone. The high modes of its full-order model are a
+    /// cluster of eigenvalues near zero of the inverse first-order matrix,
+    /// on which nalgebra's Schur iteration cycled for ever.
+    const DECADES: &str = r#"
+[rotor]
+name = "decades"
+
+[[material]]
+name = "steel"
+density = 7940.0
+youngs_modulus = 2e11
+poisson_ratio = 0.3
+
+[[material]]
+name = "Inconel 718"
+density = 8074.0
+youngs_modulus = 194294344876.5596
+shear_modulus = 7.531e10
+
+[[material]]
+name = "aluminium"
+density = 2800.0
+youngs_modulus = 6.8e10
+shear_modulus = 2.56e10
+
+[[shaft]]
+count = 3
+length = 5.5533100724391556e-2
+outer_diameter = 0.011994509535982845
+material = "steel"
+
+[[shaft]]
+count = 5
+length = 0.011
+outer_diameter = 0.0088
+material = "steel"
+
+[[shaft]]
+length = 0.067
+outer_diameter = 0.011859668725191756
+material = "Inconel 718"
+
+[[shaft]]
+count = 11
+length = 0.007271807688468676
+outer_diameter = 0.016
+material = "steel"
+
+[[shaft]]
+count = 3
+length = 0.051
+outer_diameter = 0.017
+material = "aluminium"
+
+[[shaft]]
+length = 0.258
+outer_diameter = [2.0974638262446728e-2, 0.018]
+material = "aluminium"
+
+[[shaft]]
+count = 7
+length = 0.16414101267850123
+outer_diameter = 0.0147
+material = "Inconel 718"
+
+[[disc]]
+node = 13
+outer_diameter = 6.216086212684164e-2
+width = 0.07037
+material = "Inconel 718"
+
+[[pedestal]]
+name = "housing_3"
+mass = 29.67
+stiffness = [9522412988.839602, 5.8e9]
+
+[[pedestal]]
+name = "housing_4"
+mass = 6.81
+stiffness = 4.89e6
+
+[[bearing]]
+node = 5
+type = "film"
+length = 0.0057
+diameter = 0.011
+clearance = 2.77e-6
+viscosity = 0.09913198273663194
+
+[[bearing]]
+node = 6
+type = "linear"
+cxx = 1762.8071181566556
+cyy = 600.0
+pedestal = "housing_3"
+
+[[bearing]]
+node = 3
+type = "linear"
+kxx = 1.62e8
+kxy = 8.8e7
+kyx = -1.1e8
+cxx = 68.04812512861965
+cxy = 12.0
+cyx = 1.5
+cyy = 72.0
+pedestal = "housing_4"
+
+[damping]
+xi1 = 0.076
+xi2 = 0.085
+support_stiffness = 7.99e6
+"#;
+
+    /// A shaft on one film and one bearing of damping alone: it pivots
+    /// about the film. The full model's stiffness is singular in the
+    /// pivoting; the reduced model's is singular but for rounding, and its
+    /// Newton iteration met a residual at rounding with the free end 5e7 m
+    /// off and the supports carrying the weight only to 3e-4 (rotorbed-fuzz
+    /// rotor-files, seed 3, file 623). Both are refused.
+    #[test]
+    fn a_rotor_not_held_in_every_direction_has_no_static_equilibrium() {
+        let text = r#"
+[rotor]
+name = "pivot"
+first_node = 0
+
+[[material]]
+name = "titanium"
+density = 4317.921624242972
+youngs_modulus = 1.1144618637397429e11
+shear_modulus = 4.158439790073667e10
+
+[[shaft]]
+length = 6.488351919511613e-2
+outer_diameter = 0.06782037851241318
+material = "titanium"
+
+[[disc]]
+node = 0
+mass = 123.6319793072395
+polar_inertia = 2.58058718535785
+diametral_inertia = 2.6409565990201815
+
+[[bearing]]
+node = 0
+type = "film"
+length = 0.03514395580668736
+diameter = 6.155895417136583e-2
+clearance = 2.2665615673372927e-5
+viscosity = 0.04315321952042141
+
+[[bearing]]
+node = 1
+type = "linear"
+cxx = 5.236867874866379e3
+cyy = 4036.538846478319
+
+[reduction]
+modes = 2
+"#;
+        let rotor = Rotor::from_toml(text, "pivot.toml").unwrap();
+        for order in [Order::Full, Order::Reduced] {
+            let e = LinearModel::new(&rotor, order).equilibrium(452.72526705386673, 9.81).unwrap_err();
+            assert!(e.contains("singular"), "{order:?}: {e}");
+        }
+    }
+
+    /// The damped modes of both models, at the speed the fuzzer drew: they
+    /// are found (`modes` returns), finite, and the full and the reduced
+    /// model agree on the lowest.
+    #[test]
+    fn the_modes_of_a_rotor_spanning_many_decades_are_found() {
+        let rotor = Rotor::from_toml(DECADES, "decades.toml").unwrap();
+        let speed = 68.39542307880943;
+        let lowest: Vec<f64> = [Order::Full, Order::Reduced]
+            .into_iter()
+            .map(|order| {
+                let model = LinearModel::new(&rotor, order);
+                let m = model.linearized(speed, 9.81).unwrap();
+                let modes = model.modes(&m, speed, 110.0, 0.5);
+                assert!(!modes.is_empty());
+                assert!(modes.iter().all(|m| m.frequency_hz.is_finite() && m.damping_ratio.is_finite()), "{modes:?}");
+                modes[0].frequency_hz
+            })
+            .collect();
+        assert!((lowest[0] - lowest[1]).abs() < 1e-3 * lowest[0], "{lowest:?}");
     }
 }

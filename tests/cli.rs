@@ -517,3 +517,21 @@ fn simulate_runs_a_rotor_file() {
         }
     }
 }
+
+/// `validate --rotor F` exits 0 for every rotor in `rotors/`: its
+/// reduction meets the targets that hold for any rotor.
+#[test]
+fn validate_passes_for_every_rotor_file() {
+    let mut files: Vec<_> = std::fs::read_dir("rotors").unwrap().map(|e| e.unwrap().path()).collect();
+    files.sort();
+    assert!(files.len() >= 5);
+    for file in files {
+        let out = rotorbed(&["validate", "--rotor", file.to_str().unwrap()]);
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{}: {}\n{text}", file.display(), String::from_utf8_lossy(&out.stderr));
+        assert!(text.contains(" 0 missed"), "{}: {text}", file.display());
+        for target in ["damped natural frequency", "faults-off 1X", "1X, h against h/2"] {
+            assert!(text.contains(target), "{}: no `{target}` check", file.display());
+        }
+    }
+}

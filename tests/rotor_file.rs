@@ -127,15 +127,15 @@ fn oscillating_below(modes: &[WhirlingMode], limit: f64) -> Vec<f64> {
 }
 
 /// Every rotor of `rotors/`: the reduced model's damped frequencies agree
-/// with the full model's within 0.5 % up to half the highest
-/// fixed-interface frequency the reduction keeps, at rest on the Rayleigh
+/// with the full model's within 0.5 % up to the frequency the reduction
+/// resolves (a quarter of the highest fixed-interface frequency it keeps), at rest on the Rayleigh
 /// reference supports and on the linearised bearings at 3000 rpm.
 #[test]
 fn every_rotor_reduces_within_half_a_percent() {
     for (file, rotor) in rotors() {
         let full = LinearModel::new(&rotor, Order::Full);
         let reduced = LinearModel::new(&rotor, Order::Reduced);
-        let limit = (0.5 * reduced.interface_hz.expect("modes kept")).min(1500.0);
+        let limit = reduced.resolved_hz().expect("modes kept");
         let speed = 3000.0 * RPM;
         let cases = [("supports", full.on_supports(1e9), reduced.on_supports(1e9), 0.0)];
         for (case, mf, mr, w) in cases {

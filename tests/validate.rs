@@ -11,7 +11,8 @@
 use rotorbed::cli::validate::{checks, Args, Casing, Check};
 
 fn run(casing: Option<Casing>) -> Vec<Check> {
-    let all = checks(&Args { settle: 2.0, record: 2.0, params: None, casing }).unwrap();
+    let all =
+        checks(&Args { settle: 2.0, record: 2.0, params: None, casing, rotor: None, speeds_rpm: Vec::new() }).unwrap();
     for c in &all {
         println!("{:<30} {:<52} error {:.3e} limit {:.1e}", c.target, c.case, c.error, c.limit);
     }

@@ -221,7 +221,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             s.nonlinear_coordinates
         );
         let resolves = match s.resolves_hz {
-            Some(f) => format!(", fixed-interface modes up to {f:.1} Hz"),
+            Some(f) => format!(", fixed-interface modes up to {f:.1} Hz: it resolves up to {:.1} Hz", f / 4.0),
             None => String::new(),
         };
         say!(

@@ -37,6 +37,14 @@ pub struct Args {
     /// the targets for such a motion (docs/validation.md).
     #[arg(long, value_enum)]
     pub casing: Option<Casing>,
+    /// Rotor file (TOML, docs/rotor-file.md): validate that rotor's
+    /// reduction on the targets that hold for any rotor (docs/validation.md).
+    #[arg(long, value_name = "FILE.toml")]
+    pub rotor: Option<PathBuf>,
+    /// With `--rotor`: the speeds of its faults-off runs and linearised
+    /// modes, rpm.
+    #[arg(long, value_delimiter = ',', default_values_t = [1000.0, 3000.0, 5000.0])]
+    pub speeds_rpm: Vec<f64>,
 }
 
 /// The casing of the rub.
@@ -339,7 +347,10 @@ fn chaotic_checks(out: &mut Vec<Check>, rpm: f64, [r, rh, f, fh]: [&Record; 4]) 
 /// `rotorbed validate`.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let started = std::time::Instant::now();
-    let checks = checks(args)?;
+    let checks = match &args.rotor {
+        Some(path) => rotor_checks(args, path)?,
+        None => checks(args)?,
+    };
     say!("{:<30} {:<52} {:>12} {:>12} {:>10} {:>8}  result", "target", "case", "reduced", "full", "error", "limit");
     for c in &checks {
         say!(
@@ -359,4 +370,132 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         return Err(format!("{missed} of {} validation targets missed", checks.len()));
     }
     Ok(())
+}
+
+/// The 1X amplitudes (x, y of every probe) of a faulted-off run of `sim`
+/// at `speed_rpm`: settled `settle` s, recorded `record` s at 3.2 kHz,
+/// each sample `substeps` internal steps of `h`.
+fn rotor_one_x<const N: usize, const H: usize, const NL: usize>(
+    sim: &mut rotorbed_core::Simulator<N, H, NL>,
+    speed_rpm: f64,
+    settle: f64,
+    record: f64,
+) -> Result<Vec<f64>, CliError> {
+    let dt = 1.0 / SAMPLE_RATE;
+    let step = |sim: &mut rotorbed_core::Simulator<N, H, NL>| sim.step(dt, speed_rpm * RPM).map_err(|e| e.to_string());
+    for _ in 0..(settle * SAMPLE_RATE).round() as usize {
+        step(sim)?;
+    }
+    let n = (record * SAMPLE_RATE).round() as usize;
+    let mut channels = vec![Vec::with_capacity(n); 2 * sim.readings().probes.len()];
+    for _ in 0..n {
+        step(sim)?;
+        for (k, p) in sim.readings().probes.iter().enumerate() {
+            channels[2 * k].push(p[0]);
+            channels[2 * k + 1].push(p[1]);
+        }
+    }
+    Ok(channels.iter().map(|c| order_peaks(c, SAMPLE_RATE, speed_rpm)[1]).collect())
+}
+
+/// The targets that hold for any rotor, on `rotor`'s file: damped natural
+/// frequencies of the reduced linear model within 0.5 % of the full one's
+/// up to the frequency the reduction resolves (a quarter of the highest
+/// fixed-interface frequency kept; at rest on 1e9
+/// N/m supports, and on the bearings at each speed); the faults-off 1X of
+/// every probe at each speed, reduced against full-order simulation,
+/// within 1 %; and the reduced run's 1X with the internal step halved,
+/// within 0.5 %.
+fn rotor_checks(args: &Args, path: &std::path::Path) -> Result<Vec<Check>, CliError> {
+    use crate::core_model::{core_model, full_core_model};
+    use crate::linear_model::{LinearModel, Order};
+    use crate::rotor::Rotor;
+    let mut rotor = Rotor::from_file(path).map_err(|e| e.to_string())?;
+    rotor.rubs.iter_mut().for_each(|r| r.enabled = false);
+    rotor.pedestals.iter_mut().filter_map(|p| p.looseness.as_mut()).for_each(|l| l.enabled = false);
+    let run = super::rotor_run_parameters(args.params.as_deref())?;
+    if args.speeds_rpm.is_empty() || args.speeds_rpm.iter().any(|s| !(s.is_finite() && *s > 0.0)) {
+        return Err(format!("--speeds-rpm {:?} must be positive speeds", args.speeds_rpm));
+    }
+    let mut checks = Vec::new();
+    let (full, reduced) = (LinearModel::new(&rotor, Order::Full), LinearModel::new(&rotor, Order::Reduced));
+    let limit_hz = reduced.resolved_hz().unwrap_or(0.0);
+    let frequencies = |m: &LinearModel, mats: &crate::linear_model::Matrices, speed: f64| -> Vec<f64> {
+        m.modes(mats, speed, limit_hz, study::OSCILLATORY_DAMPING_RATIO).iter().map(|w| w.frequency_hz).collect()
+    };
+    let mut compare = |case: String, f: Vec<f64>, r: Vec<f64>| {
+        for (i, a) in f.iter().enumerate() {
+            let b = r.get(i).copied().unwrap_or(f64::NAN);
+            let error = if b.is_finite() { ((b - a) / a).abs() } else { f64::INFINITY };
+            checks.push(Check {
+                target: "damped natural frequency",
+                case: format!("{case}, mode {}", i + 1),
+                reduced: b,
+                full: *a,
+                error,
+                limit: 5e-3,
+            });
+        }
+    };
+    compare(
+        "at rest on 1e9 N/m".into(),
+        frequencies(&full, &full.on_supports(1e9), 0.0),
+        frequencies(&reduced, &reduced.on_supports(1e9), 0.0),
+    );
+    for &rpm in &args.speeds_rpm {
+        let w = rpm * RPM;
+        let (mf, mr) = (full.linearized(w, run.gravity)?, reduced.linearized(w, run.gravity)?);
+        compare(format!("on the bearings at {rpm} rpm"), frequencies(&full, &mf, w), frequencies(&reduced, &mr, w));
+    }
+    let names: Vec<String> =
+        rotor.probes.iter().flat_map(|p| [format!("{}.x", p.name), format!("{}.y", p.name)]).collect();
+    let (settle, record) = (args.settle, args.record);
+    let speeds = args.speeds_rpm.clone();
+    // Each speed's 1X amplitudes: reduced, reduced at h/2, full.
+    type OneX = (f64, Vec<f64>, Vec<f64>, Vec<f64>);
+    let results: Vec<Result<OneX, CliError>> = speeds
+        .par_iter()
+        .map(|&rpm| {
+            let mut p = run;
+            p.initial_speed = rpm * RPM;
+            let rotor = rotor.clone();
+            super::with_big_stack(move || -> Result<_, CliError> {
+                let reduced = core_model(&rotor, &p)?;
+                let r = rotor_one_x(&mut *reduced.simulator()?, rpm, settle, record)?;
+                let mut half = p;
+                half.solver.time_step *= 0.5;
+                let r2 = rotor_one_x(&mut *core_model(&rotor, &half)?.simulator()?, rpm, settle, record)?;
+                let f = rotor_one_x(&mut *full_core_model(&rotor, &p)?.simulator()?, rpm, settle, record)?;
+                Ok((rpm, r, r2, f))
+            })
+        })
+        .collect();
+    for result in results {
+        let (rpm, r, r2, f) = result?;
+        let floor = 0.01 * f.iter().fold(0.0_f64, |a, &b| a.max(b));
+        for (k, name) in names.iter().enumerate() {
+            // A channel a hundred times below the largest is not compared
+            // (its relative error is noise).
+            if f[k] < floor {
+                continue;
+            }
+            checks.push(Check {
+                target: "faults-off 1X",
+                case: format!("{name} at {rpm} rpm"),
+                reduced: r[k],
+                full: f[k],
+                error: ((r[k] - f[k]) / f[k]).abs(),
+                limit: 1e-2,
+            });
+            checks.push(Check {
+                target: "1X, h against h/2",
+                case: format!("{name} at {rpm} rpm (reduced)"),
+                reduced: r[k],
+                full: r2[k],
+                error: ((r[k] - r2[k]) / r2[k]).abs(),
+                limit: 5e-3,
+            });
+        }
+    }
+    Ok(checks)
 }
