@@ -15,7 +15,6 @@
 //! and states are zeros), and cost only the arithmetic of their size.
 
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
-use rotorbed_core::elements::ShaftElement;
 use rotorbed_core::forces::looseness::Looseness;
 use rotorbed_core::forces::oil_film::ShortBearing;
 use rotorbed_core::forces::rub::Rub;
@@ -128,34 +127,76 @@ fn full_shaft<'a>(rotor: &Rotor, full: &'a FullShaft) -> Shaft<'a> {
 pub fn core_model(rotor: &Rotor, run: &Parameters) -> Result<CoreModel<H_MAX>, String> {
     let full = FullShaft::of(rotor);
     let red = Reduction::of_rotor(&full, rotor);
-    build(rotor, run, &full, &reduced_shaft(rotor, &red), "reduced shaft pairs")
+    build(rotor, run, &full, &reduced_shaft(rotor, &red), "reduced shaft pairs", (P_MAX, Q_MAX))
+}
+
+/// The core's model of `rotor`'s reduction with no padding: its own sizes,
+/// which must be `H` shaft pairs, `P` nonlinear shaft pairs and `Q`
+/// pedestals (the paper's rotor: 12, 3, 1, the core's own reduced
+/// simulator, run bit for bit as its committed reduction).
+pub fn exact_core_model<const H: usize>(
+    rotor: &Rotor,
+    run: &Parameters,
+    (p, q): (usize, usize),
+) -> Result<CoreModel<H>, String> {
+    let full = FullShaft::of(rotor);
+    let red = Reduction::of_rotor(&full, rotor);
+    let (h, np, nq) = (red.len() / 2, rotor.nonlinear_nodes().len(), rotor.pedestals.len());
+    if (h, np, nq) != (H, p, q) {
+        return Err(format!(
+            "the rotor's reduction has {h} shaft pairs, {np} nonlinear nodes and {nq} pedestals, not {H}, {p} and {q}"
+        ));
+    }
+    build(rotor, run, &full, &reduced_shaft(rotor, &red), "reduced shaft pairs", (p, q))
+}
+
+/// The core's model of `rotor`'s full-order shaft with no padding: `H`
+/// shaft pairs (two a node), `P` nonlinear shaft pairs, `Q` pedestals (the
+/// paper's rotor: 50, 3, 1, the harness's full-order simulator of it).
+pub fn exact_full_core_model<const H: usize>(
+    rotor: &Rotor,
+    run: &Parameters,
+    (p, q): (usize, usize),
+) -> Result<CoreModel<H>, String> {
+    let full = FullShaft::of(rotor);
+    let shaft = full_shaft(rotor, &full);
+    let (h, np, nq) = (shaft.pairs.len(), rotor.nonlinear_nodes().len(), rotor.pedestals.len());
+    if (h, np, nq) != (H, p, q) {
+        return Err(format!(
+            "the rotor has {h} shaft pairs, {np} nonlinear nodes and {nq} pedestals, not {H}, {p} and {q}"
+        ));
+    }
+    build(rotor, run, &full, &shaft, "full-order shaft pairs", (p, q))
 }
 
 /// The core's model of `rotor`'s full-order shaft (every node), for the
 /// validation of its reduction.
 pub fn full_core_model(rotor: &Rotor, run: &Parameters) -> Result<CoreModel<H_FULL_MAX>, String> {
     let full = FullShaft::of(rotor);
-    build(rotor, run, &full, &full_shaft(rotor, &full), "full-order shaft pairs")
+    build(rotor, run, &full, &full_shaft(rotor, &full), "full-order shaft pairs", (P_MAX, Q_MAX))
 }
 
+/// The model of `shaft` with room for `pm` nonlinear shaft pairs and `qm`
+/// pedestals (the differences padded).
 fn build<const HM: usize>(
     rotor: &Rotor,
     run: &Parameters,
     full: &FullShaft,
     shaft: &Shaft,
     what: &str,
+    (pm, qm): (usize, usize),
 ) -> Result<CoreModel<HM>, String> {
     let nonlinear = rotor.nonlinear_nodes();
     let (p, q) = (nonlinear.len(), rotor.pedestals.len());
     let h = shaft.pairs.len();
-    if h + P_MAX - p > HM {
-        return Err(sizes_error(what, h, HM - (P_MAX - p)));
+    if h + pm - p > HM {
+        return Err(sizes_error(what, h, HM - (pm - p)));
     }
-    if p > P_MAX {
-        return Err(sizes_error("nodes with a bearing or a rub", p, P_MAX));
+    if p > pm {
+        return Err(sizes_error("nodes with a bearing or a rub", p, pm));
     }
-    if q > Q_MAX {
-        return Err(sizes_error("pedestals", q, Q_MAX));
+    if q > qm {
+        return Err(sizes_error("pedestals", q, qm));
     }
     for (what, n, max) in [
         ("bearings", rotor.bearings.len(), layout::MAX_BEARINGS),
@@ -166,17 +207,16 @@ fn build<const HM: usize>(
             return Err(sizes_error(what, n, max));
         }
     }
-    // The padded shaft's pairs: the P nonlinear pairs, P_MAX − P dummies,
+    // The padded shaft's pairs: the P nonlinear pairs, pm − P dummies,
     // the rest of the shaft's pairs, dummies to HM.
-    let slot = |k: usize| if k < p { k } else { k + (P_MAX - p) };
+    let slot = |k: usize| if k < p { k } else { k + (pm - p) };
     let mut model = Box::new(RotorModel {
         mass: SMatrix::<f64, HM, HM>::identity(),
         stiffness: SMatrix::<f64, HM, HM>::identity(),
         gyroscopic: SMatrix::zeros(),
         weight_per_g: SVector::zeros(),
         rayleigh_omega: full.rayleigh_omega(),
-        polar_inertia: rotor.shaft_elements().iter().map(ShaftElement::polar_inertia).sum::<f64>()
-            + rotor.discs.iter().map(|d| d.element.polar_inertia).sum::<f64>(),
+        polar_inertia: polar_inertia(rotor),
         disc1: [0, 0],
         disc2: [0, 0],
     });
@@ -199,13 +239,13 @@ fn build<const HM: usize>(
     }
     let model: &'static RotorModel<HM> = Box::leak(model);
 
-    // Model coordinates: shaft pair k at model pair k (k < P_MAX) or k + Q_MAX.
-    let pairs = |k: usize| if k < P_MAX { k } else { k + Q_MAX };
+    // Model coordinates: shaft pair k at model pair k (k < pm) or k + qm.
+    let pairs = |k: usize| if k < pm { k } else { k + qm };
     let x_of_node = |node: usize| -> usize {
         let b = shaft.node_pair[node].expect("a layout's node is on the boundary");
         2 * pairs(slot(b))
     };
-    let pedestal_x = |j: usize| 2 * (P_MAX + j);
+    let pedestal_x = |j: usize| 2 * (pm + j);
     let byte = |i: usize| u8::try_from(i).expect("coordinates fit a byte");
 
     let mut coefficients = heapless::Vec::<Coefficients, { layout::MAX_COEFFICIENTS }>::new();
@@ -243,7 +283,7 @@ fn build<const HM: usize>(
             loose,
         });
     }
-    for _ in q..Q_MAX {
+    for _ in q..qm {
         let unit = Looseness { foundation_stiffness: 1.0, bolt_stiffness: 1.0, gap: 0.0 };
         let _ = pedestals.push(CorePedestal {
             mass: 1e-30,
@@ -311,7 +351,7 @@ fn build<const HM: usize>(
         let _ = probes.push(Probe { coordinates: coordinates.into_iter().map(byte).collect() });
     }
     let layout = Layout {
-        nonlinear_pairs: byte(P_MAX),
+        nonlinear_pairs: byte(pm),
         bearings,
         coefficients,
         pedestals,
@@ -337,6 +377,22 @@ fn build<const HM: usize>(
         probes: rotor.probes.iter().map(|p| p.name.clone()).collect(),
         rubs: order.iter().map(|&r| rotor.rubs[r].name.clone()).collect(),
     })
+}
+
+/// The polar moment of inertia of the shaft and discs, kg·m²: `Σ ½ m r²`
+/// of each solid uniform element (as the core's constant for the paper's
+/// rotor sums it), `∫ ρ 2I dz` of the others, `I_p` of each disc.
+fn polar_inertia(rotor: &Rotor) -> f64 {
+    let mut sum = 0.0;
+    for (element, e) in rotor.shaft_elements().iter().zip(&rotor.elements) {
+        sum += if e.inner == [0.0; 2] && e.outer[0] == e.outer[1] {
+            let r = 0.5 * e.outer[0];
+            0.5 * element.material.density * std::f64::consts::PI * r * r * r * r * e.length
+        } else {
+            element.polar_inertia()
+        };
+    }
+    sum + rotor.discs.iter().map(|d| d.element.polar_inertia).sum::<f64>()
 }
 
 impl CoreModel<H_MAX> {

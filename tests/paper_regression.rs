@@ -12,7 +12,9 @@
 
 use std::path::Path;
 
+use rotorbed::core_model::{exact_core_model, exact_full_core_model};
 use rotorbed::full::{rotor_model, FullSimulator};
+use rotorbed::rotor::Rotor;
 use rotorbed_core::params::{Parameters, RIGID_CASING_TOLERANCE, RPM};
 use rotorbed_core::{Outputs, Simulator};
 
@@ -79,8 +81,30 @@ fn record(
     f
 }
 
-fn reduced(p: Parameters) -> impl FnMut(f64, f64) -> Outputs {
-    let mut sim = Simulator::new(p).expect("builds");
+/// Where the paper rotor comes from: the core's built-in reduction and
+/// parameters, or `rotors/paper.toml` read, reduced and laid out.
+#[derive(Clone, Copy, PartialEq)]
+enum Source {
+    BuiltIn,
+    File,
+}
+
+/// The paper rotor from its file with the parameters `p` of a case (its
+/// rub's casing rigid where `p`'s is).
+fn from_file(p: &Parameters) -> Rotor {
+    let mut rotor = Rotor::paper();
+    rotor.rubs[0].tolerance = p.rub.tolerance;
+    rotor
+}
+
+fn reduced(p: Parameters, source: Source) -> impl FnMut(f64, f64) -> Outputs {
+    let mut sim = match source {
+        Source::BuiltIn => Simulator::new(p).expect("builds"),
+        Source::File => {
+            let m = exact_core_model::<12>(&from_file(&p), &p, (3, 1)).expect("the paper's sizes");
+            Simulator::with_layout(m.params, m.rotor, m.layout).expect("builds")
+        }
+    };
     move |dt, speed| {
         sim.step(dt, speed).expect("steps");
         sim.outputs()
@@ -91,11 +115,14 @@ fn reduced(p: Parameters) -> impl FnMut(f64, f64) -> Outputs {
 /// the reduced core), and the validation's steady faulted runs at 3000,
 /// 4500 and 8000 rpm with either casing (1 s settled, 0.5 s recorded), and
 /// the full-order model at 4500 rpm.
-fn cases() -> Vec<(String, Fingerprint)> {
+fn cases(source: Source) -> Vec<(String, Fingerprint)> {
     let mut out = Vec::new();
     let top = 10000.0 * RPM;
     let n = 32000;
-    out.push(("runup".to_string(), record(reduced(Parameters::default()), 0, n, |k| top * k as f64 / n as f64)));
+    out.push((
+        "runup".to_string(),
+        record(reduced(Parameters::default(), source), 0, n, |k| top * k as f64 / n as f64),
+    ));
     for casing in ["compliant", "rigid"] {
         for rpm in [3000.0, 4500.0, 8000.0] {
             let mut p = Parameters::default();
@@ -103,15 +130,21 @@ fn cases() -> Vec<(String, Fingerprint)> {
             if casing == "rigid" {
                 p.rub.tolerance = RIGID_CASING_TOLERANCE;
             }
-            out.push((format!("{casing}_{rpm}"), record(reduced(p), 3200, 1600, |_| rpm * RPM)));
+            out.push((format!("{casing}_{rpm}"), record(reduced(p, source), 3200, 1600, |_| rpm * RPM)));
         }
     }
     let fingerprint = std::thread::Builder::new()
         .stack_size(256 << 20)
-        .spawn(|| {
+        .spawn(move || {
             let mut p = Parameters::default();
             p.initial_speed = 4500.0 * RPM;
-            let mut sim = Box::new(FullSimulator::with_model(p, rotor_model()).expect("builds"));
+            let mut sim = match source {
+                Source::BuiltIn => Box::new(FullSimulator::with_model(p, rotor_model()).expect("builds")),
+                Source::File => {
+                    let m = exact_full_core_model::<50>(&from_file(&p), &p, (3, 1)).expect("the paper's sizes");
+                    Box::new(FullSimulator::with_layout(m.params, m.rotor, m.layout).expect("builds"))
+                }
+            };
             let step = move |dt, speed| {
                 sim.step(dt, speed).expect("steps");
                 sim.outputs()
@@ -127,7 +160,22 @@ fn cases() -> Vec<(String, Fingerprint)> {
 
 #[test]
 fn the_paper_rotors_runs_are_bit_for_bit_those_recorded() {
-    let cases = cases();
+    check(Source::BuiltIn);
+}
+
+/// The same runs of the paper rotor read from `rotors/paper.toml` (its
+/// reduction computed afresh, its layout from the file's bearings, pedestal,
+/// rub, unbalances and probes) are the recorded ones, bit for bit.
+#[test]
+fn the_paper_rotor_from_its_file_runs_bit_for_bit_as_recorded() {
+    if std::env::var_os("ROTORBED_BLESS").is_some() {
+        return;
+    }
+    check(Source::File);
+}
+
+fn check(source: Source) {
+    let cases = cases(source);
     let now: serde_json::Map<String, serde_json::Value> = cases.iter().map(|(k, f)| (k.clone(), f.json())).collect();
     if std::env::var_os("ROTORBED_BLESS").is_some() {
         std::fs::create_dir_all(Path::new(FIXTURE).parent().unwrap()).unwrap();
