@@ -193,6 +193,13 @@ pub struct Summary {
     pub motion: Motion,
 }
 
+impl Summary {
+    /// The ½X, 1X, 2X peaks of x then y, µm, as the columns of a table.
+    pub fn peaks_um(&self) -> String {
+        self.peaks_x.iter().chain(&self.peaks_y).map(|p| format!("{:>11.3}", p * UM)).collect::<Vec<_>>().join(" ")
+    }
+}
+
 /// Analyses a location of a record: spectra, order peaks, Poincaré map.
 pub fn summarise(rec: &Record, loc: &Location) -> (Summary, Vec<(f64, f64)>) {
     let trace = Trace {
@@ -505,17 +512,7 @@ fn run_rotor(args: &Args, path: &Path, samples: usize) -> Result<(), CliError> {
     );
     for (name, c) in probes.iter().zip(&rec.probes) {
         let s = pictures_xy(&args.out, &trace, (name, name), &c[0], &c[1], &label)?;
-        say!(
-            "{:<16} {:>11.3} {:>11.3} {:>11.3} {:>11.3} {:>11.3} {:>11.3}  {}",
-            name,
-            s.peaks_x[0] * UM,
-            s.peaks_x[1] * UM,
-            s.peaks_x[2] * UM,
-            s.peaks_y[0] * UM,
-            s.peaks_y[1] * UM,
-            s.peaks_y[2] * UM,
-            s.motion.label()
-        );
+        say!("{:<16} {}  {}", name, s.peaks_um(), s.motion.label());
     }
     for (name, f) in rubs.iter().zip(&rec.rub_force) {
         let touching = f.iter().filter(|&&v| v > 0.0).count();
@@ -583,14 +580,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     for loc in &LOCATIONS {
         let s = pictures(&args.out, &rec, loc, &label)?;
         say!(
-            "{:<14} {:>11.3} {:>11.3} {:>11.3} {:>11.3} {:>11.3} {:>11.3} {:>8}  {}",
+            "{:<14} {} {:>8}  {}",
             loc.name,
-            s.peaks_x[0] * UM,
-            s.peaks_x[1] * UM,
-            s.peaks_x[2] * UM,
-            s.peaks_y[0] * UM,
-            s.peaks_y[1] * UM,
-            s.peaks_y[2] * UM,
+            s.peaks_um(),
             if s.revolutions == 0 { "-".to_string() } else { format!("{}/{}", s.period, s.revolutions) },
             s.motion.label()
         );
