@@ -535,3 +535,48 @@ fn validate_passes_for_every_rotor_file() {
         }
     }
 }
+
+/// `simulate --rotor rotors/paper.toml` is `simulate` of the built-in
+/// paper rotor: every shared column the same to the last digit printed
+/// (the shortest text that reads back as the same double).
+#[test]
+fn simulate_of_the_paper_rotor_file_is_the_built_in_run() {
+    let (a, b) = (scratch("sim-paper-file"), scratch("sim-paper-built-in"));
+    let common = ["--speed-rpm", "3000", "--duration", "0.5", "--settle", "0.5", "--out"];
+    let mut with_file = common.to_vec();
+    with_file.push(a.to_str().unwrap());
+    with_file.extend(["--rotor", "rotors/paper.toml"]);
+    let mut built_in = common.to_vec();
+    built_in.push(b.to_str().unwrap());
+    for args in [with_file, built_in] {
+        let mut full = vec!["simulate"];
+        full.extend(args);
+        let out = rotorbed(&full);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    }
+    let read = |dir: &Path| {
+        let text = std::fs::read_to_string(dir.join("outputs.csv")).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+        let rows: Vec<Vec<String>> = lines.map(|l| l.split(',').map(String::from).collect()).collect();
+        (header, rows)
+    };
+    let ((ha, ra), (hb, rb)) = (read(&a), read(&b));
+    let pairs = [
+        ("disc1_x_m", "disk1_x_m"),
+        ("disc2_y_m", "disk2_y_m"),
+        ("journal_left_x_m", "journal_left_x_m"),
+        ("journal_right_y_m", "journal_right_y_m"),
+        ("pedestal_y_m", "pedestal_y_m"),
+        ("rub_normal_force_N", "rub_normal_force_N"),
+        ("rotor_angle_rad", "rotor_angle_rad"),
+        ("drive_torque_Nm", "drive_torque_Nm"),
+    ];
+    assert_eq!(ra.len(), rb.len());
+    for (x, y) in pairs {
+        let (i, j) = (ha.iter().position(|h| h == x).unwrap(), hb.iter().position(|h| h == y).unwrap());
+        for (p, q) in ra.iter().zip(&rb) {
+            assert_eq!(p[i], q[j], "{x} against {y}");
+        }
+    }
+}

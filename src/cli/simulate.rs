@@ -404,6 +404,52 @@ struct RotorRecord {
     torque: Vec<f64>,
 }
 
+/// `sim` settled `settle` s at `speed` rpm, then `samples` samples at
+/// `rate` Hz of every probe, rub, the rotor angle and the drive torque.
+fn record_rotor<const N: usize, const H: usize, const NL: usize>(
+    sim: &mut rotorbed_core::Simulator<N, H, NL>,
+    speed: f64,
+    settle: f64,
+    samples: usize,
+    rate: f64,
+) -> Result<RotorRecord, CliError> {
+    let dt = 1.0 / rate;
+    let at = |e: rotorbed_core::StepError| format!("at {speed} rpm: {e}");
+    let settle_samples = (settle * rate).round() as usize;
+    for _ in 0..settle_samples {
+        sim.step(dt, speed * RPM).map_err(at)?;
+    }
+    let n = sim.readings();
+    let mut rec = RotorRecord {
+        time: Vec::with_capacity(samples),
+        probes: vec![[Vec::with_capacity(samples), Vec::with_capacity(samples)]; n.probes.len()],
+        rub_force: vec![Vec::with_capacity(samples); n.rub_force.len()],
+        rub_contact: vec![Vec::with_capacity(samples); n.rub_force.len()],
+        angle: Vec::with_capacity(samples),
+        torque: Vec::with_capacity(samples),
+    };
+    let t0 = settle_samples as f64 * dt;
+    for k in 1..=samples {
+        sim.step(dt, speed * RPM).map_err(at)?;
+        let r = sim.readings();
+        rec.time.push(t0 + k as f64 * dt);
+        for (c, p) in rec.probes.iter_mut().zip(&r.probes) {
+            c[0].push(p[0]);
+            c[1].push(p[1]);
+        }
+        for (c, f) in rec.rub_force.iter_mut().zip(&r.rub_force) {
+            c.push(*f);
+        }
+        for (c, f) in rec.rub_contact.iter_mut().zip(&r.rub_contact) {
+            c.push(*f);
+        }
+        let o = sim.outputs();
+        rec.angle.push(o.rotor_angle);
+        rec.torque.push(o.drive_torque);
+    }
+    Ok(rec)
+}
+
 /// `rotorbed simulate --rotor FILE`.
 fn run_rotor(args: &Args, path: &Path, samples: usize) -> Result<(), CliError> {
     use crate::core_model::core_model;
@@ -430,43 +476,23 @@ fn run_rotor(args: &Args, path: &Path, samples: usize) -> Result<(), CliError> {
     let (probes, rubs) = (model.probes.clone(), model.rubs.clone());
     let (speed, settle, rate) = (args.speed_rpm, args.settle, args.sample_rate);
     let started = std::time::Instant::now();
+    // A rotor of the paper rotor's sizes runs in the core's own reduced
+    // simulator, unpadded (the paper's file: bit for bit `simulate`).
+    let exact =
+        crate::core_model::exact_core_model::<{ rotorbed_core::reduced::N_PAIRS }>(&rotor, &params, (3, 1)).ok();
     let rec = with_big_stack(move || -> Result<RotorRecord, CliError> {
-        let mut sim = model.simulator()?;
-        let dt = 1.0 / rate;
-        let at = |e: rotorbed_core::StepError| format!("at {speed} rpm: {e}");
-        let settle_samples = (settle * rate).round() as usize;
-        for _ in 0..settle_samples {
-            sim.step(dt, speed * RPM).map_err(at)?;
+        match exact {
+            Some(m) => {
+                let mut sim = rotorbed_core::Simulator::<
+                    { rotorbed_core::reduced::N_DOF },
+                    _,
+                    { rotorbed_core::reduced::N_NONLINEAR },
+                >::with_layout(m.params, m.rotor, m.layout)
+                .map_err(|e| e.to_string())?;
+                record_rotor(&mut sim, speed, settle, samples, rate)
+            }
+            None => record_rotor(&mut *model.simulator()?, speed, settle, samples, rate),
         }
-        let n = sim.readings();
-        let mut rec = RotorRecord {
-            time: Vec::with_capacity(samples),
-            probes: vec![[Vec::with_capacity(samples), Vec::with_capacity(samples)]; n.probes.len()],
-            rub_force: vec![Vec::with_capacity(samples); n.rub_force.len()],
-            rub_contact: vec![Vec::with_capacity(samples); n.rub_force.len()],
-            angle: Vec::with_capacity(samples),
-            torque: Vec::with_capacity(samples),
-        };
-        let t0 = settle_samples as f64 * dt;
-        for k in 1..=samples {
-            sim.step(dt, speed * RPM).map_err(at)?;
-            let r = sim.readings();
-            rec.time.push(t0 + k as f64 * dt);
-            for (c, p) in rec.probes.iter_mut().zip(&r.probes) {
-                c[0].push(p[0]);
-                c[1].push(p[1]);
-            }
-            for (c, f) in rec.rub_force.iter_mut().zip(&r.rub_force) {
-                c.push(*f);
-            }
-            for (c, f) in rec.rub_contact.iter_mut().zip(&r.rub_contact) {
-                c.push(*f);
-            }
-            let o = sim.outputs();
-            rec.angle.push(o.rotor_angle);
-            rec.torque.push(o.drive_torque);
-        }
-        Ok(rec)
     })?;
     let wall = started.elapsed().as_secs_f64();
 
