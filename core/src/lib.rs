@@ -1,7 +1,7 @@
 //! # rotorbed-core
 //!
-//! A faulted dual-disc flexible rotor on two short journal bearings, with
-//! bearing-pedestal looseness and disc-casing rub, as a `#![no_std]`,
+//! A faulted flexible rotor on journal bearings, with bearing-pedestal
+//! looseness and disc-casing rub, as a `#![no_std]`,
 //! heap-free simulator after the paper *Response Characteristics of Looseness-Rubbing
 //! Coupling Fault in Rotor-Sliding Bearing System* (docs/model.md says
 //! what was fixed in its formulas and what was chosen where it is silent).
@@ -26,6 +26,9 @@
 //!   reference step) and the simplified Newton of the condensed problem.
 //! * [`linalg`]: LU, Cholesky, the symmetric pencil that inverts the step
 //!   operator at every speed.
+//! * [`layout`]: where any rotor's bearings, pedestals, rubs, unbalances
+//!   and probes act in its model's coordinates ([`Layout::paper`] is the
+//!   paper rotor's).
 //! * [`reduced`]: the committed Craig-Bampton reduction of the full model.
 //! * [`params`], [`simulator`], [`state`]: the public API; the
 //!   simulator's own step is in `simulator::lean` (docs/performance.md).
