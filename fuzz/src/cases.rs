@@ -4,8 +4,8 @@
 
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
+use std::cell::RefCell;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::Mutex;
 
 /// A generator for case `index` of a run seeded with `seed`: each case can
 /// be replayed alone.
@@ -63,20 +63,23 @@ pub fn any_double(r: &mut StdRng) -> f64 {
     }
 }
 
-static PANIC_MESSAGE: Mutex<Option<String>> = Mutex::new(None);
+thread_local! {
+    /// The message of the last panic on this thread.
+    static PANIC_MESSAGE: RefCell<Option<String>> = const { RefCell::new(None) };
+}
 
 /// Runs `f`, returning its value or the message of its panic. The panic
 /// hook is replaced once by one that records the message (with its
-/// location) instead of printing it.
+/// location) for the panicking thread instead of printing it, so that
+/// cases on several threads keep their own messages.
 pub fn guarded<T>(f: impl FnOnce() -> T) -> Result<T, String> {
     static HOOK: std::sync::Once = std::sync::Once::new();
     HOOK.call_once(|| {
         std::panic::set_hook(Box::new(|info| {
-            *PANIC_MESSAGE.lock().unwrap_or_else(|e| e.into_inner()) = Some(info.to_string());
+            PANIC_MESSAGE.with(|m| *m.borrow_mut() = Some(info.to_string()));
         }))
     });
-    catch_unwind(AssertUnwindSafe(f))
-        .map_err(|_| PANIC_MESSAGE.lock().unwrap_or_else(|e| e.into_inner()).take().unwrap_or_default())
+    catch_unwind(AssertUnwindSafe(f)).map_err(|_| PANIC_MESSAGE.with(|m| m.borrow_mut().take().unwrap_or_default()))
 }
 
 /// A finding: what went wrong, and the case that shows it.

@@ -52,6 +52,12 @@ pub(super) fn rotor(source: Source) -> Result<Rotor, RotorFileError> {
     let description = head.opt_str("description")?.unwrap_or_default().to_string();
     let source_text = head.opt_str("source")?.unwrap_or_default().to_string();
     let first_node = head.opt_usize("first_node", 0)?.unwrap_or(1);
+    if first_node > 1 {
+        return Err(head.error(
+            Some("first_node"),
+            format!("is {first_node}: the leftmost node is numbered 1 (the default, as the paper numbers) or 0"),
+        ));
+    }
     head.finish(&["name", "description", "source", "first_node"])?;
 
     let material_tables = tables(&top, "material")?;
@@ -278,7 +284,11 @@ fn identifier(s: &Section, field: &str, default: String) -> Result<String, Rotor
     Ok(name)
 }
 
+/// The fields of a `[[material]]` (with Poisson's ratio or the shear modulus).
+const MATERIAL_FIELDS: &[&str] = &["name", "density", "youngs_modulus", "poisson_ratio", "shear_modulus"];
+
 fn material(s: &Section) -> Result<NamedMaterial, RotorFileError> {
+    s.known(MATERIAL_FIELDS)?;
     let name = s.str("name")?.to_string();
     let density = s.f64("density", Range64::closed(100.0, 5e4, "kg/m³"))?;
     let youngs_modulus = s.f64("youngs_modulus", Range64::closed(1e6, 1e13, "Pa"))?;
@@ -301,7 +311,7 @@ fn material(s: &Section) -> Result<NamedMaterial, RotorFileError> {
         }
         (None, None) => return Err(s.error(None, "needs `poisson_ratio` or `shear_modulus`")),
     };
-    s.finish(&["name", "density", "youngs_modulus", "poisson_ratio", "shear_modulus"])?;
+    s.finish(MATERIAL_FIELDS)?;
     Ok(NamedMaterial { name, material: Material { density, youngs_modulus, poisson_ratio } })
 }
 
@@ -343,7 +353,21 @@ fn shaft(s: &Section, materials: &[NamedMaterial], out: &mut Vec<Element>) -> Re
     Ok(())
 }
 
+/// The fields of a `[[disc]]` (by its mass and inertias, or by its dimensions).
+const DISC_FIELDS: &[&str] = &[
+    "name",
+    "node",
+    "mass",
+    "polar_inertia",
+    "diametral_inertia",
+    "outer_diameter",
+    "inner_diameter",
+    "width",
+    "material",
+];
+
 fn disc(s: &Section, i: usize, nodes: &Nodes, materials: &[NamedMaterial]) -> Result<Disc, RotorFileError> {
+    s.known(DISC_FIELDS)?;
     let name = identifier(s, "name", format!("disc{}", i + 1))?;
     let node = nodes.read(s, "node")?;
     let element = if s.has("mass") {
@@ -371,17 +395,7 @@ fn disc(s: &Section, i: usize, nodes: &Nodes, materials: &[NamedMaterial]) -> Re
         let material = materials[material_index(s, materials)?].material;
         DiscElement::from_dimensions(outer, inner, width, material)
     };
-    s.finish(&[
-        "name",
-        "node",
-        "mass",
-        "polar_inertia",
-        "diametral_inertia",
-        "outer_diameter",
-        "inner_diameter",
-        "width",
-        "material",
-    ])?;
+    s.finish(DISC_FIELDS)?;
     Ok(Disc { name, node, element })
 }
 
@@ -409,7 +423,11 @@ fn pedestal(s: &Section, i: usize) -> Result<Pedestal, RotorFileError> {
 const FILM_FIELDS: &[&str] = &["length", "diameter", "clearance", "viscosity", "wall_stiffness"];
 const LINEAR_FIELDS: &[&str] = &["speed", "speed_rpm", "kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy"];
 
+/// The fields of every `[[bearing]]`, beside those of its film or linear law.
+const BEARING_FIELDS: &[&str] = &["name", "node", "type", "pedestal"];
+
 fn bearing(s: &Section, i: usize, nodes: &Nodes, pedestals: &[Pedestal]) -> Result<Bearing, RotorFileError> {
+    s.known(&[BEARING_FIELDS, FILM_FIELDS, LINEAR_FIELDS].concat())?;
     let name = identifier(s, "name", format!("bearing{}", i + 1))?;
     let node = nodes.read(s, "node")?;
     let kind = s
@@ -450,9 +468,7 @@ fn bearing(s: &Section, i: usize, nodes: &Nodes, pedestals: &[Pedestal]) -> Resu
                 .ok_or_else(|| s.error(Some("pedestal"), format!("is \"{p}\", which no [[pedestal]] names")))?,
         ),
     };
-    let mut known = vec!["name", "node", "type", "pedestal"];
-    known.extend(if kind == "film" { FILM_FIELDS } else { LINEAR_FIELDS });
-    s.finish(&known)?;
+    s.finish(&[BEARING_FIELDS, if kind == "film" { FILM_FIELDS } else { LINEAR_FIELDS }].concat())?;
     Ok(Bearing { name, node, law, pedestal })
 }
 
@@ -504,7 +520,23 @@ fn linear(s: &Section) -> Result<BearingLaw, RotorFileError> {
     Ok(BearingLaw::Linear { table, interpolation: Interpolation::Linear })
 }
 
+/// The fields of a `[[rub]]` (a compliant or rigid casing, centred or not).
+const RUB_FIELDS: &[&str] = &[
+    "name",
+    "node",
+    "enabled",
+    "clearance",
+    "stiffness",
+    "friction",
+    "radius",
+    "casing",
+    "tolerance",
+    "centre",
+    "reference_speed_rpm",
+];
+
 fn rub(s: &Section, i: usize, nodes: &Nodes) -> Result<Rub, RotorFileError> {
+    s.known(RUB_FIELDS)?;
     let name = identifier(s, "name", format!("rub{}", i + 1))?;
     let node = nodes.read(s, "node")?;
     let enabled = s.opt_bool("enabled")?.unwrap_or(true);
@@ -545,19 +577,7 @@ fn rub(s: &Section, i: usize, nodes: &Nodes) -> Result<Rub, RotorFileError> {
             CasingCentre::Auto { reference_speed: rpm * RPM }
         }
     };
-    s.finish(&[
-        "name",
-        "node",
-        "enabled",
-        "clearance",
-        "stiffness",
-        "friction",
-        "radius",
-        "casing",
-        "tolerance",
-        "centre",
-        "reference_speed_rpm",
-    ])?;
+    s.finish(RUB_FIELDS)?;
     Ok(Rub { name, node, enabled, clearance, stiffness, friction, radius, tolerance, centre })
 }
 
@@ -569,7 +589,11 @@ fn unbalance(s: &Section, nodes: &Nodes) -> Result<Unbalance, RotorFileError> {
     Ok(Unbalance { node, magnitude, phase })
 }
 
+/// The fields of a `[[probe]]` (at a node, nodes or a pedestal).
+const PROBE_FIELDS: &[&str] = &["name", "node", "nodes", "pedestal", "directions"];
+
 fn probe(s: &Section, nodes: &Nodes, pedestals: &[Pedestal]) -> Result<Probe, RotorFileError> {
+    s.known(PROBE_FIELDS)?;
     let name = identifier(s, "name", String::new())?;
     let at = match (s.opt_usize_array("nodes")?, s.opt_i64("node")?, s.opt_str("pedestal")?) {
         (Some(list), None, None) if !list.is_empty() => {
@@ -596,11 +620,15 @@ fn probe(s: &Section, nodes: &Nodes, pedestals: &[Pedestal]) -> Result<Probe, Ro
             [d.contains(&"x"), d.contains(&"y")]
         }
     };
-    s.finish(&["name", "node", "nodes", "pedestal", "directions"])?;
+    s.finish(PROBE_FIELDS)?;
     Ok(Probe { name, at, directions })
 }
 
+/// The fields of `[damping]` (ratios or coefficients).
+const DAMPING_FIELDS: &[&str] = &["xi1", "xi2", "support_stiffness", "alpha", "beta"];
+
 fn damping(s: &Section) -> Result<Damping, RotorFileError> {
+    s.known(DAMPING_FIELDS)?;
     let ratio = Range64 { max: 0.999_999, ..Range64::closed(0.0, 1.0, "") };
     let d = if s.has("alpha") || s.has("beta") {
         for f in ["xi1", "xi2", "support_stiffness"] {
@@ -618,11 +646,15 @@ fn damping(s: &Section) -> Result<Damping, RotorFileError> {
             support_stiffness: s.opt_f64("support_stiffness", STIFFNESS)?.unwrap_or(1e9),
         }
     };
-    s.finish(&["xi1", "xi2", "support_stiffness", "alpha", "beta"])?;
+    s.finish(DAMPING_FIELDS)?;
     Ok(d)
 }
 
+/// The fields of `[reduction]` (a count or a frequency).
+const REDUCTION_FIELDS: &[&str] = &["modes", "max_frequency"];
+
 fn reduction(s: &Section) -> Result<ReductionChoice, RotorFileError> {
+    s.known(REDUCTION_FIELDS)?;
     let r = match (s.opt_usize("modes", 0)?, s.opt_f64("max_frequency", Range64::open(0.0, 1e6, "Hz"))?) {
         (Some(m), None) if m % 2 == 0 => ReductionChoice::Modes(m),
         (Some(m), None) => {
@@ -631,6 +663,6 @@ fn reduction(s: &Section) -> Result<ReductionChoice, RotorFileError> {
         (None, Some(f)) => ReductionChoice::MaxFrequency(f),
         _ => return Err(s.error(None, "needs exactly one of `modes` (an even count) or `max_frequency` (Hz)")),
     };
-    s.finish(&["modes", "max_frequency"])?;
+    s.finish(REDUCTION_FIELDS)?;
     Ok(r)
 }

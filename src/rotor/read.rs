@@ -317,20 +317,31 @@ impl<'a> Section<'a> {
         Ok(Some(Section::new(self.source, table, label, span)))
     }
 
+    /// Refuses, before any field is read, every field that is not one of
+    /// `known`: for a table with alternative forms (a disc by its mass or
+    /// its dimensions, a table of speeds or none), so that a misspelt field
+    /// is named rather than the field the other form then misses.
+    pub fn known(&self, known: &[&str]) -> Result<(), RotorFileError> {
+        for (key, _) in self.table.iter() {
+            if !known.contains(&key) {
+                return Err(self.unknown(key, known));
+            }
+        }
+        Ok(())
+    }
+
+    fn unknown(&self, key: &str, known: &[&str]) -> RotorFileError {
+        let hint =
+            known.iter().find(|k| similar(k, key)).map(|k| format!(" (did you mean `{k}`?)")).unwrap_or_default();
+        self.error(Some(key), format!("is not a field of this table{hint}; the fields are {}", quoted(known)))
+    }
+
     /// Refuses every field no reader took, naming the ones that exist.
     pub fn finish(&self, known: &[&str]) -> Result<(), RotorFileError> {
         let taken = self.taken.borrow();
         for (key, _) in self.table.iter() {
             if !taken.iter().any(|t| t == key) {
-                let hint = known
-                    .iter()
-                    .find(|k| similar(k, key))
-                    .map(|k| format!(" (did you mean `{k}`?)"))
-                    .unwrap_or_default();
-                return Err(self.error(
-                    Some(key),
-                    format!("is not a field of this table{hint}; the fields are {}", quoted(known)),
-                ));
+                return Err(self.unknown(key, known));
             }
         }
         Ok(())

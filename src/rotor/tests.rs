@@ -190,3 +190,76 @@ fn linear_coefficients_interpolate_and_hold_beyond_the_table() {
     assert_eq!(at(4500.0).stiffness[1][1], 3e6);
     assert_eq!(at(4500.0).damping[0][0], 100.0);
 }
+
+#[test]
+fn a_name_used_twice_is_named_at_its_second_use() {
+    let text = edited("name = \"disc2\"\nnodes = [18, 19]", "name = \"disc1\"\nnodes = [18, 19]");
+    let e = error_of(&text);
+    assert_eq!(e.field.as_deref(), Some("name"));
+    assert_eq!(e.element.as_deref(), Some("[[probe]] 2 \"disc1\""));
+    assert_eq!(e.line, Some(line_of(&text, "name = \"disc1\"\nnodes = [18, 19]")));
+    assert!(e.message.contains("the name of [[probe]] 1 too"), "{e}");
+}
+
+#[test]
+fn a_pedestal_that_carries_no_bearing_is_named_with_its_line() {
+    let text = edited("wall_stiffness = 1e9\npedestal = \"pedestal\"", "wall_stiffness = 1e9");
+    let e = error_of(&text);
+    assert_eq!(e.element.as_deref(), Some("[[pedestal]] 1 \"pedestal\""));
+    assert_eq!(e.line, Some(line_of(&text, "[[pedestal]]")));
+    assert!(e.message.contains("carries 0 bearings"), "{e}");
+}
+
+#[test]
+fn the_top_level_tables_are_named_as_written() {
+    let e = error_of(&edited("first_node = 1", "first_node = 2"));
+    assert_eq!((e.element.as_deref(), e.field.as_deref()), (Some("[rotor]"), Some("first_node")));
+    assert!(e.message.contains("1 (the default, as the paper numbers) or 0"), "{e}");
+    let e = error_of(&edited("modes = 12", "modes = 13"));
+    assert_eq!(e.element.as_deref(), Some("[reduction]"));
+}
+
+#[test]
+fn no_more_modes_than_the_interior_has() {
+    // 25 nodes, 6 on the boundary (journals, disc nodes, rub): 44 pairs.
+    let text = edited("modes = 12", "modes = 90");
+    let e = error_of(&text);
+    assert_eq!((e.element.as_deref(), e.field.as_deref()), (Some("[reduction]"), Some("modes")));
+    assert_eq!(e.line, Some(line_of(&text, "modes = 90")));
+    assert!(e.message.contains("at most 88 modes"), "{e}");
+    assert!(Rotor::from_toml(&edited("modes = 12", "modes = 88"), "ok.toml").is_ok());
+    // One element on two bearings: 2 pairs, fewer than the default 12 modes need.
+    let short = "[rotor]\nname = \"short\"\n\n[[material]]\nname = \"steel\"\ndensity = 7850\nyoungs_modulus = 2e11\n\
+                 poisson_ratio = 0.3\n\n[[shaft]]\nlength = 0.1\nouter_diameter = 0.02\nmaterial = \"steel\"\n\n\
+                 [[bearing]]\nnode = 1\ntype = \"linear\"\nkxx = 1e7\nkyy = 1e7\n\n\
+                 [[bearing]]\nnode = 2\ntype = \"linear\"\nkxx = 1e7\nkyy = 1e7\n";
+    let e = error_of(short);
+    assert!(e.message.contains("has no [reduction] table, so the reduction keeps 12 modes"), "{e}");
+    assert!(e.message.contains("at most 4 modes"), "{e}");
+    let ok = format!("{short}\n[reduction]\nmodes = 4\n");
+    assert!(Rotor::from_toml(&ok, "ok.toml").is_ok());
+}
+
+#[test]
+fn a_misspelt_field_is_named_even_where_it_chooses_the_form() {
+    // `mas`: not a disc by dimensions missing its `outer_diameter`.
+    let text = format!("{PAPER_TOML}\n[[disc]]\nnode = 9\nmas = 1.2\npolar_inertia = 1e-3\ndiametral_inertia = 1e-3\n");
+    let e = error_of(&text);
+    assert_eq!((e.element.as_deref(), e.field.as_deref()), (Some("[[disc]] 1"), Some("mas")));
+    assert!(e.message.contains("did you mean `mass`"), "{e}");
+    // `beeta`: not the ratios missing their `xi1`.
+    let e = error_of(&edited(
+        "xi1 = 0.02                 # chosen\nxi2 = 0.02                 # chosen\n\
+         support_stiffness = 1e9    # N/m: the reference modes' supports at the bearings",
+        "alpha = 0.0\nbeeta = 1e-5",
+    ));
+    assert_eq!((e.element.as_deref(), e.field.as_deref()), (Some("[damping]"), Some("beeta")));
+    // `sped_rpm`: not coefficients of the wrong count for constant ones.
+    let text = edited(
+        "type = \"film\"\nlength = 0.010             # m\ndiameter = 0.020           # m\nclearance = 0.3e-3         # m\nviscosity = 0.04           # Pa·s\nwall_stiffness = 1e9       # N/m (chosen)",
+        "type = \"linear\"\nsped_rpm = [0, 3000]\nkxx = [1e6, 2e6]\nkyy = [1e6, 2e6]",
+    );
+    let e = error_of(&text);
+    assert_eq!(e.field.as_deref(), Some("sped_rpm"), "{e}");
+    assert!(e.message.contains("did you mean `speed_rpm`"), "{e}");
+}

@@ -131,6 +131,25 @@ enum Run {
         #[arg(long)]
         seed: Option<u64>,
     },
+    /// Random rotor files, valid and broken in one known way each, through the parser, the linear models and the summary.
+    RotorFiles {
+        /// Number of files.
+        #[arg(long, default_value_t = 10_000)]
+        files: u64,
+        /// Seed (default: from the clock).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Start at file K: file K of a seed is the same whatever the count
+        /// (`--skip K --files 1` replays it alone).
+        #[arg(long, default_value_t = 0)]
+        skip: u64,
+        /// Worker threads [default: the machine's cores].
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Print each file before it is checked.
+        #[arg(long)]
+        show: bool,
+    },
     /// Internal steps at constant speed with both faults, both casing models, with the energy balance.
     Soak {
         /// Internal steps per casing model.
@@ -164,6 +183,14 @@ fn main() -> ExitCode {
             let seed = seed_or_clock(seed);
             println!("params --seed {seed} --sets {sets}");
             let report = rotorbed_fuzz::parameter_space::run(seed, sets);
+            report.print();
+            report.clean()
+        }
+        Run::RotorFiles { files, seed, skip, threads, show } => {
+            let seed = seed_or_clock(seed);
+            let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+            println!("rotor-files --seed {seed} --files {files} --skip {skip} ({threads} threads)");
+            let report = rotorbed_fuzz::rotor_files::run(seed, files, skip, threads, show);
             report.print();
             report.clean()
         }
