@@ -415,3 +415,49 @@ impl CoreModel<H_FULL_MAX> {
             .map_err(|e| e.to_string())
     }
 }
+
+/// The sizes a model image is written at.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ImageSizes {
+    /// The rotor's own: `H` its reduction's pairs, `P` its nonlinear
+    /// nodes, `Q` its pedestals (what the firmware is compiled for).
+    Exact,
+    /// The compiled general simulator's ([`H_MAX`], [`P_MAX`], [`Q_MAX`]),
+    /// padded as [`core_model`] pads (what the FMU runs, as `simulate
+    /// --rotor` does).
+    Padded,
+}
+
+/// The model image (`rotorbed_core::image`) of `rotor`'s reduction with
+/// the run's values of `run`: its shaft, layout, parameters and names
+/// (a padded pedestal's name is empty).
+pub fn image(rotor: &Rotor, run: &Parameters, sizes: ImageSizes) -> Result<Vec<u8>, String> {
+    let full = FullShaft::of(rotor);
+    let red = Reduction::of_rotor(&full, rotor);
+    let shaft = reduced_shaft(rotor, &red);
+    let (p, q) = (rotor.nonlinear_nodes().len(), rotor.pedestals.len());
+    let (room, pairs) = match sizes {
+        ImageSizes::Exact => ((p, q), red.len() / 2),
+        ImageSizes::Padded => ((P_MAX, Q_MAX), H_MAX),
+    };
+    // With room for exactly P and Q the padding is all after the shaft's
+    // own pairs: the image of the exact model is the leading block.
+    let model = build::<H_MAX>(rotor, run, &full, &shaft, "reduced shaft pairs", room)?;
+    let mut bytes = Vec::new();
+    let mut out = |b: &[u8]| bytes.extend_from_slice(b);
+    let mut w = rotorbed_core::image::Writer::new(&mut out);
+    w.header(pairs);
+    let m = model.rotor;
+    let matrices = [&m.mass, &m.stiffness, &m.gyroscopic];
+    w.shaft_entries(pairs, |k, i, j| matrices[k][(i, j)], |i| m.weight_per_g[i], m.rayleigh_omega, m.polar_inertia);
+    w.layout(&model.layout);
+    w.parameters(&model.params);
+    w.name(&rotor.name);
+    model.probes.iter().chain(&model.rubs).for_each(|n| w.name(n));
+    rotor.bearings.iter().for_each(|b| w.name(&b.name));
+    for j in 0..model.layout.pedestals.len() {
+        w.name(rotor.pedestals.get(j).map_or("", |p| p.name.as_str()));
+    }
+    (1..=model.layout.unbalances.len()).for_each(|g| w.name(&format!("unbalance{g}")));
+    Ok(bytes)
+}

@@ -41,6 +41,7 @@ pub mod cases;
 pub mod elements;
 pub mod forces;
 pub mod geometry;
+pub mod image;
 pub mod layout;
 pub mod linalg;
 pub mod params;

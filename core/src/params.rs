@@ -195,7 +195,7 @@ pub enum Requirement {
 }
 
 impl Requirement {
-    fn check(self, v: f64) -> Result<(), &'static str> {
+    pub fn check(self, v: f64) -> Result<(), &'static str> {
         let ok = match self {
             Requirement::Positive => v.is_finite() && v > 0.0,
             Requirement::NonNegative => v.is_finite() && v >= 0.0,

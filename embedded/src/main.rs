@@ -274,6 +274,7 @@ fn build_error(e: &BuildError) -> (&'static str, u64) {
         BuildError::SingularMass => ("singular mass matrix", 0),
         BuildError::Layout => ("layout does not fit the model's sizes", 0),
         BuildError::NotFinite(speed) => ("start not finite at speed (bits)", speed.to_bits()),
+        BuildError::Element(e) => (e.field, e.value.to_bits()),
     }
 }
 

@@ -2,6 +2,7 @@
 
 use core::fmt;
 
+use crate::layout::LayoutError;
 use crate::params::ParamError;
 use crate::stepper::NewmarkError;
 
@@ -55,6 +56,8 @@ pub enum BuildError {
     /// its drive torque is not finite: parameters far outside the physical
     /// (a pedestal mass of 5e-324 kg, an unbalance of 1e308 kg·m).
     NotFinite(f64),
+    /// A value of one of the layout's elements is out of range.
+    Element(LayoutError),
 }
 
 impl fmt::Display for BuildError {
@@ -71,6 +74,7 @@ impl fmt::Display for BuildError {
             BuildError::Layout => {
                 write!(f, "the rotor's layout (its bearings, rubs and pedestals) does not fit the model's sizes")
             }
+            BuildError::Element(e) => e.fmt(f),
             BuildError::NotFinite(w) => write!(
                 f,
                 "the initial state (the static equilibrium at {w} rad/s) or its drive torque is not finite with these \
@@ -82,6 +86,12 @@ impl fmt::Display for BuildError {
 
 #[cfg(feature = "std")]
 impl std::error::Error for BuildError {}
+
+impl From<LayoutError> for BuildError {
+    fn from(e: LayoutError) -> Self {
+        BuildError::Element(e)
+    }
+}
 
 impl From<ParamError> for BuildError {
     fn from(e: ParamError) -> Self {

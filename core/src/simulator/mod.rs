@@ -125,7 +125,13 @@ impl<const N: usize, const H: usize, const NL: usize> Simulator<N, H, NL> {
     /// `layout`, with the run's values of `params` (gravity, initial speed,
     /// Rayleigh ratios, solver; its paper-rotor values are not used), at
     /// rest in its static equilibrium at `params.initial_speed`.
+    /// Every value of the layout is checked ([`Layout::validate`]), and
+    /// every index it holds against the model's sizes.
     pub fn with_layout(params: Parameters, model: &'static RotorModel<H>, layout: Layout) -> Result<Self, BuildError> {
+        layout.validate()?;
+        if !layout.indices_fit(H) {
+            return Err(BuildError::Layout);
+        }
         let mut sim = Self::shell(model);
         sim.paper = false;
         sim.rebuild_with(params, layout)?;

@@ -212,3 +212,7 @@ pub fn coefficients_in(table: &[Coefficients], speed: f64) -> Coefficients {
     };
     Coefficients { speed, stiffness: mix(a.stiffness, b.stiffness), damping: mix(a.damping, b.damping) }
 }
+
+mod fields;
+
+pub use fields::{ElementField, ElementKind, ElementSwitch, LayoutError, ELEMENT_FIELDS, ELEMENT_SWITCHES};
