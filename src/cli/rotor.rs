@@ -3,6 +3,7 @@
 
 use std::path::PathBuf;
 
+use crate::core_model::{image, ImageSizes};
 use crate::full::FullShaft;
 use crate::linear::{distinct, natural_frequencies_hz};
 use crate::reduction::Reduction;
@@ -21,6 +22,28 @@ pub struct Args {
     /// Print one JSON object instead of the text.
     #[arg(long)]
     pub json: bool,
+    /// Also write the rotor's model image to this file: its reduced shaft,
+    /// layout, run parameters and names as bytes, what the firmware's build
+    /// reads (docs/embedded.md) and an FMU carries.
+    #[arg(long)]
+    pub image: Option<PathBuf>,
+    /// With --image: the rotor's own sizes (`exact`, the firmware's) or the
+    /// general simulator's (`padded`, the FMU's).
+    #[arg(long, value_enum, default_value_t = Sizes::Exact, requires = "image")]
+    pub image_sizes: Sizes,
+    /// With --image: the run's parameters (gravity, initial_speed,
+    /// solver.*), as for `simulate --rotor`.
+    #[arg(long, requires = "image")]
+    pub params: Option<PathBuf>,
+}
+
+/// The sizes of `--image`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Sizes {
+    /// The rotor's own.
+    Exact,
+    /// The general simulator's.
+    Padded,
 }
 
 /// What `rotorbed rotor` reports of a rotor.
@@ -77,6 +100,15 @@ fn mm(x: f64) -> String {
 /// `rotorbed rotor`.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let rotor = Rotor::from_file(&args.file).map_err(|e| e.to_string())?;
+    if let Some(path) = &args.image {
+        let run = super::rotor_run_parameters(args.params.as_deref())?;
+        let sizes = match args.image_sizes {
+            Sizes::Exact => ImageSizes::Exact,
+            Sizes::Padded => ImageSizes::Padded,
+        };
+        let bytes = image(&rotor, &run, sizes)?;
+        std::fs::write(path, bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
     let s = summary(&rotor);
     let number = |n: usize| rotor.node_number(n);
     if args.json {
