@@ -28,7 +28,7 @@ use crate::reduction::Reduction;
 use crate::rotor::{BearingLaw, CasingCentre, Damping, ProbeAt, Rotor};
 
 /// Shaft pairs of the compiled general simulator.
-pub const H_MAX: usize = 32;
+pub const H_MAX: usize = rotorbed_core::simulator::GENERAL_PAIRS;
 /// Nonlinear shaft pairs it holds.
 pub const P_MAX: usize = layout::MAX_BEARINGS + layout::MAX_RUBS;
 /// Pedestals it holds.
@@ -39,7 +39,7 @@ pub const N_MAX: usize = 2 * (H_MAX + Q_MAX);
 pub const NL_MAX: usize = 2 * (P_MAX + Q_MAX);
 
 /// The simulator of any rotor file's reduction that fits the compiled sizes.
-pub type GeneralSimulator = Simulator<N_MAX, H_MAX, NL_MAX>;
+pub use rotorbed_core::GeneralSimulator;
 
 /// Shaft pairs of the compiled full-order simulator (64 nodes).
 pub const H_FULL_MAX: usize = 128;
@@ -459,5 +459,6 @@ pub fn image(rotor: &Rotor, run: &Parameters, sizes: ImageSizes) -> Result<Vec<u
         w.name(rotor.pedestals.get(j).map_or("", |p| p.name.as_str()));
     }
     (1..=model.layout.unbalances.len()).for_each(|g| w.name(&format!("unbalance{g}")));
+    w.directions(rotor.probes.iter().map(|p| p.directions));
     Ok(bytes)
 }

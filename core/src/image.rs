@@ -15,6 +15,7 @@
 //! | layout | nonlinear pairs `u8`; bearings, coefficient rows, pedestals, rubs, rub tolerance, unbalance groups, probes (each list a `u8` count, then its items, fields in declaration order) |
 //! | parameters | count `u8`, then (name, `f64`) of every real parameter; count `u8`, then (name, `u8`) of every Boolean one |
 //! | names | the rotor's name, then one per probe, rub, bearing, pedestal and unbalance group, in the layout's orders |
+//! | directions | a `u8` a probe: bit 0 it reads x, bit 1 y |
 //!
 //! Decoding checks every count against the layout's capacities, every
 //! index against the model's sizes ([`Layout::indices_fit`]) and every
@@ -53,7 +54,7 @@ pub enum ImageError {
     },
     /// The bytes end inside this part.
     Truncated(&'static str),
-    /// Bytes follow the last name.
+    /// Bytes follow the image's end.
     Trailing,
     /// A list is longer than its capacity.
     Capacity(&'static str),
@@ -75,7 +76,7 @@ impl fmt::Display for ImageError {
                 write!(f, "the image's shaft has {image} coordinate pairs, the simulator is compiled for {model}")
             }
             ImageError::Truncated(part) => write!(f, "the image ends inside its {part}"),
-            ImageError::Trailing => write!(f, "bytes follow the image's last name"),
+            ImageError::Trailing => write!(f, "bytes follow the image's end"),
             ImageError::Capacity(list) => write!(f, "the image holds more {list} than the simulator has room for"),
             ImageError::Invalid(part) => write!(f, "the image's {part} holds a tag, index or name out of range"),
             ImageError::UnknownParameter => write!(f, "the image names a parameter the simulator does not have"),
@@ -142,6 +143,7 @@ pub struct Image<'a> {
     pub parameters: Parameters,
     /// The elements' names.
     pub names: Names<'a>,
+    directions: &'a [u8],
     shaft: &'a [u8],
 }
 
@@ -197,10 +199,21 @@ impl<'a> Image<'a> {
             r.name()?;
         }
         let names = Names { rotor, bytes: &bytes[start..r.at], counts };
+        r.part = "directions";
+        let directions = r.take(layout.probes.len())?;
+        if directions.iter().any(|&d| d == 0 || d > 3) {
+            return Err(ImageError::Invalid("directions"));
+        }
         if r.at != bytes.len() {
             return Err(ImageError::Trailing);
         }
-        Ok(Self { pairs, layout, parameters, names, shaft })
+        Ok(Self { pairs, layout, parameters, names, directions, shaft })
+    }
+
+    /// Which of x and y probe `i` reads.
+    pub fn directions(&self, i: usize) -> [bool; 2] {
+        let d = self.directions.get(i).copied().unwrap_or(3);
+        [d & 1 != 0, d & 2 != 0]
     }
 
     /// Reads the shaft into `model` (`H` must be the image's pairs);
@@ -279,6 +292,11 @@ impl<'o> Writer<'o> {
         }
         self.u8(end as u8);
         (self.out)(&s.as_bytes()[..end]);
+    }
+
+    /// The directions part: which of x and y each probe reads.
+    pub fn directions(&mut self, each: impl IntoIterator<Item = [bool; 2]>) {
+        each.into_iter().for_each(|[x, y]| self.u8(x as u8 | (y as u8) << 1));
     }
 
     /// The shaft part of [`RotorModel`] `model`, `H` its pairs.

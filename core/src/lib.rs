@@ -52,5 +52,5 @@ pub mod stepper;
 
 pub use layout::Layout;
 pub use params::{ParamError, Parameters};
-pub use simulator::{Outputs, Readings, Reference, RotorModel, Simulator, StepError};
+pub use simulator::{GeneralSimulator, Outputs, Readings, Reference, RotorModel, Simulator, StepError};
 pub use state::State;

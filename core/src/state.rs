@@ -53,7 +53,9 @@ impl core::fmt::Display for StateError {
 }
 
 const MAGIC: [u8; 4] = *b"RBS3";
-const N_SCALARS: usize = 3 * N_DOF + 6;
+/// Scalars beside the kinematics.
+const EXTRA: usize = 6;
+const N_SCALARS: usize = 3 * N_DOF + EXTRA;
 
 impl<const N: usize> State<N> {
     /// At rest at `u = 0`, angle 0, speed `speed`.
@@ -68,63 +70,68 @@ impl<const N: usize> State<N> {
             drive_torque: 0.0,
         }
     }
-}
 
-impl State<N_DOF> {
-    /// Size of [`State::to_bytes`]: an 8-byte header, then every number as
-    /// a little-endian IEEE-754 double.
-    pub const BYTES: usize = 8 + 8 * N_SCALARS;
+    /// Size of the byte form of a state of `N` coordinates: an 8-byte
+    /// header, then every number as a little-endian IEEE-754 double.
+    pub const fn byte_len() -> usize {
+        8 + 8 * (3 * N + EXTRA)
+    }
 
-    fn scalars(&self) -> [f64; N_SCALARS] {
+    /// The header's size code: the number of modes of the core's reduced
+    /// model (the paper rotor's state keeps its form), else `2¹⁶ + N`.
+    const fn size_code() -> u32 {
+        if N == N_DOF {
+            N_MODES as u32
+        } else {
+            0x1_0000 + N as u32
+        }
+    }
+
+    /// The `i`th number of the byte form.
+    fn scalar(&self, i: usize) -> f64 {
         let k = &self.kinematics;
-        let mut out = [0.0; N_SCALARS];
-        let vectors = [&k.displacement, &k.velocity, &k.acceleration];
-        for (v, vector) in vectors.iter().enumerate() {
-            out[v * N_DOF..(v + 1) * N_DOF].copy_from_slice(vector.as_slice());
+        match i / N {
+            0 => k.displacement[i],
+            1 => k.velocity[i - N],
+            2 => k.acceleration[i - 2 * N],
+            _ => [self.rotor_angle, self.speed, self.time, self.multiplier, self.contact_force, self.drive_torque]
+                [i - 3 * N],
         }
-        out[3 * N_DOF..].copy_from_slice(&[
-            self.rotor_angle,
-            self.speed,
-            self.time,
-            self.multiplier,
-            self.contact_force,
-            self.drive_torque,
-        ]);
-        out
     }
 
-    /// The state as bytes (no pointers, no padding: portable between
-    /// processes and machines).
-    pub fn to_bytes(&self) -> [u8; Self::BYTES] {
-        let mut out = [0u8; Self::BYTES];
+    /// Writes the byte form into `out` ([`State::byte_len`] bytes; no
+    /// pointers, no padding: portable between processes and machines).
+    pub fn write_bytes(&self, out: &mut [u8]) -> Result<(), StateError> {
+        if out.len() != Self::byte_len() {
+            return Err(StateError::Length(Self::byte_len(), out.len()));
+        }
         out[..4].copy_from_slice(&MAGIC);
-        out[4..8].copy_from_slice(&(N_MODES as u32).to_le_bytes());
-        for (i, v) in self.scalars().iter().enumerate() {
-            out[8 + 8 * i..16 + 8 * i].copy_from_slice(&v.to_le_bytes());
+        out[4..8].copy_from_slice(&Self::size_code().to_le_bytes());
+        for (i, chunk) in out[8..].chunks_exact_mut(8).enumerate() {
+            chunk.copy_from_slice(&self.scalar(i).to_le_bytes());
         }
-        out
+        Ok(())
     }
 
-    /// The state back from [`State::to_bytes`].
-    pub fn from_bytes(bytes: &[u8]) -> Result<Self, StateError> {
-        if bytes.len() != Self::BYTES {
-            return Err(StateError::Length(Self::BYTES, bytes.len()));
+    /// The state back from its byte form ([`State::write_bytes`]).
+    pub fn read_bytes(bytes: &[u8]) -> Result<Self, StateError> {
+        if bytes.len() != Self::byte_len() {
+            return Err(StateError::Length(Self::byte_len(), bytes.len()));
         }
-        if bytes[..4] != MAGIC || bytes[4..8] != (N_MODES as u32).to_le_bytes() {
+        if bytes[..4] != MAGIC || bytes[4..8] != Self::size_code().to_le_bytes() {
             return Err(StateError::Header);
         }
-        let mut s = [0.0; N_SCALARS];
-        for (i, v) in s.iter_mut().enumerate() {
+        let value = |i: usize| {
             let mut b = [0u8; 8];
             b.copy_from_slice(&bytes[8 + 8 * i..16 + 8 * i]);
-            *v = f64::from_le_bytes(b);
-        }
-        if !s.iter().all(|v| v.is_finite()) {
+            f64::from_le_bytes(b)
+        };
+        if !(0..3 * N + EXTRA).all(|i| value(i).is_finite()) {
             return Err(StateError::NotFinite);
         }
-        let vector = |v: usize| SVector::<f64, N_DOF>::from_column_slice(&s[v * N_DOF..(v + 1) * N_DOF]);
+        let vector = |v: usize| SVector::<f64, N>::from_fn(|i, _| value(v * N + i));
         let [rotor_angle, speed, time, multiplier, contact_force, drive_torque] =
-            [0, 1, 2, 3, 4, 5].map(|i| s[3 * N_DOF + i]);
+            [0, 1, 2, 3, 4, 5].map(|i| value(3 * N + i));
         Ok(Self {
             kinematics: Kinematics { displacement: vector(0), velocity: vector(1), acceleration: vector(2) },
             rotor_angle,
@@ -134,5 +141,23 @@ impl State<N_DOF> {
             contact_force,
             drive_torque,
         })
+    }
+}
+
+impl State<N_DOF> {
+    /// Size of [`State::to_bytes`] ([`State::byte_len`] of the core's
+    /// reduced model).
+    pub const BYTES: usize = 8 + 8 * N_SCALARS;
+
+    /// The state as bytes ([`State::write_bytes`]).
+    pub fn to_bytes(&self) -> [u8; Self::BYTES] {
+        let mut out = [0u8; Self::BYTES];
+        let _ = self.write_bytes(&mut out);
+        out
+    }
+
+    /// The state back from [`State::to_bytes`].
+    pub fn from_bytes(bytes: &[u8]) -> Result<Self, StateError> {
+        Self::read_bytes(bytes)
     }
 }

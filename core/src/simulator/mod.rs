@@ -40,6 +40,20 @@ use outputs::SpinImpulse;
 pub use outputs::{Outputs, Readings};
 pub use reference::Reference;
 
+/// Shaft pairs of the general simulator ([`GeneralSimulator`]).
+pub const GENERAL_PAIRS: usize = 32;
+
+/// The simulator any rotor of up to [`GENERAL_PAIRS`] shaft pairs and the
+/// layout's capacities runs in, padded (`rotorbed simulate --rotor` and the
+/// FMU of a rotor file): `H = 32`, `P = MAX_BEARINGS + MAX_RUBS`,
+/// `Q = MAX_PEDESTALS`. A size of the harness and the FMU, which run any
+/// rotor without a rebuild; the firmware is compiled for its rotor's own.
+pub type GeneralSimulator = Simulator<
+    { 2 * (GENERAL_PAIRS + crate::layout::MAX_PEDESTALS) },
+    GENERAL_PAIRS,
+    { 2 * (crate::layout::MAX_NONLINEAR_PAIRS + crate::layout::MAX_PEDESTALS) },
+>;
+
 /// The faulted rotor, ready to step: by default the core's reduced model
 /// of the paper's rotor (`N = N_DOF` coordinates, `H = N_PAIRS` shaft
 /// pairs, `NL = N_NONLINEAR` nonlinear coordinates); any [`RotorModel`] of
