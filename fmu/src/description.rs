@@ -105,9 +105,8 @@ fn roles<M: Model>(k: &Kind<M>) -> (&'static str, &'static str, Option<&'static 
 }
 
 /// The start value as XML text (parameters and inputs).
-fn start<M: Model>(k: &Kind<M>) -> Option<String> {
-    let (p, u) = (M::default_parameters(), M::default_inputs());
-    match *k {
+fn start<M: Model>(p: &M::Parameters, u: &M::Inputs, k: &Kind<M>) -> Option<String> {
+    match k {
         Kind::RealParameter { get, .. } => Some(real_text(get(&p))),
         Kind::BooleanParameter { get, .. } => Some(get(&p).to_string()),
         Kind::RealInput { get, .. } => Some(real_text(get(&u))),
@@ -142,25 +141,26 @@ fn hash_guid(text: &str) -> String {
 }
 
 /// The FMI 2.0 GUID of `M`.
-pub fn fmi2_guid<M: Model>() -> String {
-    hash_guid(&template::<M>(Version::Fmi2))
+pub fn fmi2_guid<M: Model>(def: &'static M::Definition) -> String {
+    hash_guid(&template::<M>(def, Version::Fmi2))
 }
 
 /// The FMI 3.0 instantiation token of `M`.
-pub fn fmi3_token<M: Model>() -> String {
-    hash_guid(&template::<M>(Version::Fmi3))
+pub fn fmi3_token<M: Model>(def: &'static M::Definition) -> String {
+    hash_guid(&template::<M>(def, Version::Fmi3))
 }
 
 /// The whole `modelDescription.xml` of `M` for `version`.
-pub fn xml<M: Model>(version: Version) -> String {
-    let t = template::<M>(version);
+pub fn xml<M: Model>(def: &'static M::Definition, version: Version) -> String {
+    let t = template::<M>(def, version);
     t.replace(TOKEN, &hash_guid(&t))
 }
 
 /// The description with [`TOKEN`] for the GUID or token.
-fn template<M: Model>(version: Version) -> String {
+fn template<M: Model>(def: &'static M::Definition, version: Version) -> String {
     let info = &M::INFO;
-    let vars = M::variables();
+    let vars = M::variables(def);
+    let (p, u) = (M::default_parameters(def), M::default_inputs());
     let mut units: Vec<&str> = vec!["s"];
     for u in vars.iter().filter_map(|v| unit_of(&v.kind)) {
         if u != "1" && !units.contains(&u) {
@@ -178,9 +178,9 @@ fn template<M: Model>(version: Version) -> String {
         w,
         r#"<fmiModelDescription fmiVersion="{}" modelName="{}" {}="{TOKEN}" description="{}" generationTool="rotorbed-fmu {}" version="{}" variableNamingConvention="structured"{}>"#,
         if fmi3 { "3.0" } else { "2.0" },
-        escape(info.name),
+        escape(&M::name(def)),
         if fmi3 { "instantiationToken" } else { "guid" },
-        escape(info.description),
+        escape(&M::description(def)),
         env!("CARGO_PKG_VERSION"),
         escape(info.version),
         if fmi3 { "" } else { r#" numberOfEventIndicators="0""# },
@@ -239,7 +239,7 @@ fn template<M: Model>(version: Version) -> String {
         .unwrap();
     }
     for (i, v) in vars.iter().enumerate() {
-        variable(w, v, i + 2, version);
+        variable(w, v, i + 2, version, start(&p, &u, &v.kind));
     }
     writeln!(w, "  </ModelVariables>").unwrap();
     writeln!(w, "  <ModelStructure>").unwrap();
@@ -273,7 +273,7 @@ fn template<M: Model>(version: Version) -> String {
 }
 
 /// One variable, `index` its 1-based position (FMI 2.0 comments and indices).
-fn variable<M: Model>(w: &mut String, v: &Variable<M>, index: usize, version: Version) {
+fn variable<M: Model>(w: &mut String, v: &Variable<M>, index: usize, version: Version, start: Option<String>) {
     let (causality, variability, initial) = roles(&v.kind);
     let mut common = format!(
         r#"name="{}" valueReference="{}" causality="{causality}" variability="{variability}""#,
@@ -291,7 +291,7 @@ fn variable<M: Model>(w: &mut String, v: &Variable<M>, index: usize, version: Ve
     if let Kind::RealInput { display_unit: Some(d), .. } = v.kind {
         write!(typed, r#" displayUnit="{}""#, escape(d)).unwrap();
     }
-    if let Some(s) = start(&v.kind) {
+    if let Some(s) = start {
         write!(typed, r#" start="{s}""#).unwrap();
     }
     let ty = match (version, is_real(&v.kind)) {
@@ -312,24 +312,18 @@ fn variable<M: Model>(w: &mut String, v: &Variable<M>, index: usize, version: Ve
 
 /// `documentation/index.html`: the model's own text, then the interface
 /// (input timing, states, logging), the log categories and the variables.
-pub fn documentation<M: Model>(version: Version) -> String {
+pub fn documentation<M: Model>(def: &'static M::Definition, version: Version) -> String {
     let info = &M::INFO;
-    let (p, u) = (M::default_parameters(), M::default_inputs());
+    let (p, u) = (M::default_parameters(def), M::default_inputs());
     let mut rows = String::new();
-    for v in M::variables() {
+    for v in M::variables(def) {
         let (causality, _, _) = roles(&v.kind);
         let ty = if is_real(&v.kind) { "Real" } else { "Boolean" };
         let unit = match v.kind {
             Kind::RealInput { unit, display_unit: Some(d), .. } => format!("{unit} (display {d})"),
             _ => unit_of(&v.kind).filter(|u| *u != "1").unwrap_or("").to_string(),
         };
-        let default = match v.kind {
-            Kind::RealParameter { get, .. } => real_text(get(&p)),
-            Kind::BooleanParameter { get, .. } => get(&p).to_string(),
-            Kind::RealInput { get, .. } => real_text(get(&u)),
-            Kind::BooleanInput { get, .. } => get(&u).to_string(),
-            _ => String::new(),
-        };
+        let default = start(&p, &u, &v.kind).unwrap_or_default();
         writeln!(
             rows,
             "<tr><td><code>{}</code></td><td>{}</td><td>{causality}</td><td>{ty}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
@@ -397,9 +391,9 @@ and calls out of sequence give <code>Error</code> with a logged cause.</li>
 {rows}</table>
 </body></html>
 "#,
-        name = escape(info.name),
-        description = escape(info.description),
-        model = info.documentation,
+        name = escape(&M::name(def)),
+        description = escape(&M::description(def)),
+        model = M::documentation(def),
     )
 }
 

@@ -111,6 +111,35 @@ pub unsafe fn text(p: *const std::ffi::c_char) -> Option<String> {
     (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
 }
 
+/// The folder of an FMI 2.0 `fmuResourceLocation` URI (`file:///C:/x`,
+/// `file:/x`, `file://localhost/x`, percent-encoded), or `None` for a URI
+/// that is not a local file's.
+pub fn resource_folder(uri: &str) -> Option<std::path::PathBuf> {
+    let rest = uri.strip_prefix("file:")?;
+    let rest = match rest.strip_prefix("//") {
+        // An authority: empty or localhost.
+        Some(r) => r.strip_prefix("localhost").unwrap_or(r),
+        None => rest,
+    };
+    if !rest.starts_with('/') {
+        return None;
+    }
+    let mut bytes = Vec::with_capacity(rest.len());
+    let mut it = rest.bytes();
+    while let Some(b) = it.next() {
+        if b == b'%' {
+            let hex = [it.next()?, it.next()?];
+            bytes.push(u8::from_str_radix(std::str::from_utf8(&hex).ok()?, 16).ok()?);
+        } else {
+            bytes.push(b);
+        }
+    }
+    let path = String::from_utf8(bytes).ok()?;
+    // `/C:/x` is the drive path `C:/x`.
+    let drive = path.len() >= 3 && path.as_bytes()[2] == b':' && path.as_bytes()[1].is_ascii_alphabetic();
+    Some(std::path::PathBuf::from(if drive { &path[1..] } else { &path[..] }))
+}
+
 /// The message for a null pointer where an array of `n > 0` was expected.
 pub fn null_array(name: &str, n: usize) -> String {
     format!("`{name}` is a null pointer (or the length {n} is impossible) but {n} elements were announced")
@@ -256,14 +285,14 @@ pub mod state {
             if size.is_null() {
                 return Err("size is a null pointer".into());
             }
-            *size = Snapshot::<M>::bytes();
+            *size = get::<Snapshot<M>>(s).ok_or_else(refused)?.bytes();
         }
         Ok(Status::Ok)
     }
 
     pub unsafe fn serialize<M: Model>(s: *mut c_void, out: *mut u8, size: usize) -> Res {
         let snapshot = unsafe { get::<Snapshot<M>>(s) }.ok_or_else(refused)?;
-        let n = Snapshot::<M>::bytes();
+        let n = snapshot.bytes();
         if size < n {
             return Err(format!("the buffer must hold {n} bytes (got {size})"));
         }
@@ -272,12 +301,17 @@ pub mod state {
         Ok(Status::Ok)
     }
 
-    pub unsafe fn deserialize<M: Model>(bytes: *const u8, size: usize, out: *mut *mut c_void) -> Res {
+    pub unsafe fn deserialize<M: Model>(
+        def: &'static M::Definition,
+        bytes: *const u8,
+        size: usize,
+        out: *mut *mut c_void,
+    ) -> Res {
         let bytes = unsafe { array("serializedState", bytes, size) }?;
         if out.is_null() {
             return Err("FMUstate is a null pointer".into());
         }
-        unsafe { put(out, Snapshot::<M>::from_bytes(bytes)?) };
+        unsafe { put(out, Snapshot::<M>::from_bytes(def, bytes)?) };
         Ok(Status::Ok)
     }
 }
@@ -313,7 +347,7 @@ mod tests {
             stepFinished: None,
             componentEnvironment: std::ptr::null_mut(),
         };
-        let guid = std::ffi::CString::new(fmi2::guid::<Rotorbed>()).unwrap();
+        let guid = std::ffi::CString::new(fmi2::guid::<Rotorbed>(&())).unwrap();
         unsafe {
             let c =
                 fmi2::fmi2Instantiate::<Rotorbed>(c"t".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &functions, 0, 0);

@@ -102,8 +102,8 @@ unsafe fn run<M: Model>(
 }
 
 /// The model's GUID (a hash of its FMI 2.0 model description).
-pub fn guid<M: Model>() -> String {
-    description::fmi2_guid::<M>()
+pub fn guid<M: Model>(def: &'static M::Definition) -> String {
+    description::fmi2_guid::<M>(def)
 }
 
 pub fn fmi2GetTypesPlatform() -> *const c_char {
@@ -135,7 +135,7 @@ pub unsafe fn fmi2Instantiate<M: Model>(
     instanceName: fmi2String,
     fmuType: fmi2Type,
     fmuGUID: fmi2String,
-    _fmuResourceLocation: fmi2String,
+    fmuResourceLocation: fmi2String,
     functions: *const fmi2CallbackFunctions,
     _visible: fmi2Boolean,
     loggingOn: fmi2Boolean,
@@ -158,7 +158,12 @@ pub unsafe fn fmi2Instantiate<M: Model>(
         if instanceName.is_null() || name.trim().is_empty() {
             return refuse("instanceName must be a non-empty string");
         }
-        let expected = guid::<M>();
+        let resources = text(fmuResourceLocation).and_then(|uri| ffi::resource_folder(&uri));
+        let def = match M::define(resources.as_deref()) {
+            Ok(def) => def,
+            Err(why) => return refuse(&why),
+        };
+        let expected = guid::<M>(def);
         let given = text(fmuGUID).unwrap_or_default();
         if given != expected {
             return refuse(&format!("GUID `{given}` is not this FMU's `{expected}`"));
@@ -166,7 +171,7 @@ pub unsafe fn fmi2Instantiate<M: Model>(
         if fmuType != fmi2Type_fmi2CoSimulation {
             return refuse("this FMU supports Co-Simulation only (fmuType must be fmi2CoSimulation)");
         }
-        let inst = Instance::<M>::new(Box::new(logger), loggingOn != 0);
+        let inst = Instance::<M>::new(def, Box::new(logger), loggingOn != 0);
         inst.event("fmi2Instantiate");
         ffi::register(inst)
     })
@@ -329,8 +334,8 @@ pub unsafe fn fmi2DeSerializeFMUstate<M: Model>(
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &allowed::fmi2DeSerializeFMUstate, |_| {
-            state::deserialize::<M>(serializedState as *const u8, size, FMUstate)
+        run::<M>(c, &allowed::fmi2DeSerializeFMUstate, |i| {
+            state::deserialize::<M>(i.definition(), serializedState as *const u8, size, FMUstate)
         })
     }
 }

@@ -134,8 +134,8 @@ unsafe fn run<M: Model>(c: fmi3Instance, f: &ffi::Function, body: impl FnOnce(&m
 }
 
 /// The model's instantiation token (a hash of its FMI 3.0 model description).
-pub fn token<M: Model>() -> String {
-    description::fmi3_token::<M>()
+pub fn token<M: Model>(def: &'static M::Definition) -> String {
+    description::fmi3_token::<M>(def)
 }
 
 pub fn fmi3GetVersion() -> *const c_char {
@@ -197,7 +197,7 @@ pub unsafe fn fmi3InstantiateScheduledExecution<M: Model>(
 pub unsafe fn fmi3InstantiateCoSimulation<M: Model>(
     instanceName: fmi3String,
     instantiationToken: fmi3String,
-    _resourcePath: fmi3String,
+    resourcePath: fmi3String,
     _visible: fmi3Boolean,
     loggingOn: fmi3Boolean,
     eventModeUsed: fmi3Boolean,
@@ -215,7 +215,12 @@ pub unsafe fn fmi3InstantiateCoSimulation<M: Model>(
         if name.trim().is_empty() {
             return refuse(&logger, F, "instanceName must be a non-empty string");
         }
-        let expected = token::<M>();
+        let resources = text(resourcePath).filter(|p| !p.is_empty()).map(std::path::PathBuf::from);
+        let def = match M::define(resources.as_deref()) {
+            Ok(def) => def,
+            Err(why) => return refuse(&logger, F, &why),
+        };
+        let expected = token::<M>(def);
         let given = text(instantiationToken).unwrap_or_default();
         if given != expected {
             return refuse(&logger, F, &format!("instantiationToken `{given}` is not this FMU's `{expected}`"));
@@ -227,7 +232,7 @@ pub unsafe fn fmi3InstantiateCoSimulation<M: Model>(
                 "this FMU has no event mode (hasEventMode is false): eventModeUsed must be false",
             );
         }
-        let inst = Instance::<M>::new(Box::new(logger), loggingOn);
+        let inst = Instance::<M>::new(def, Box::new(logger), loggingOn);
         inst.event(&format!("{F}: `{name}`"));
         ffi::register(inst)
     })
@@ -449,7 +454,9 @@ pub unsafe fn fmi3DeserializeFMUState<M: Model>(
     FMUState: *mut fmi3FMUState,
 ) -> fmi3Status {
     unsafe {
-        run::<M>(c, &allowed::fmi3DeserializeFMUState, |_| state::deserialize::<M>(serializedState, size, FMUState))
+        run::<M>(c, &allowed::fmi3DeserializeFMUState, |i| {
+            state::deserialize::<M>(i.definition(), serializedState, size, FMUState)
+        })
     }
 }
 

@@ -128,15 +128,15 @@ struct Values<M: Model> {
 }
 
 impl<M: Model> Values<M> {
-    fn start() -> Self {
+    fn start(def: &'static M::Definition) -> Self {
         let inputs = M::default_inputs();
         let mut rates = inputs;
-        for v in M::variables() {
-            if let Kind::RealInput { set, .. } = v.kind {
+        for v in M::variables(def) {
+            if let Kind::RealInput { set, .. } = &v.kind {
                 set(&mut rates, 0.0);
             }
         }
-        Self { parameters: M::default_parameters(), inputs, rates, start_time: 0.0, time: 0.0 }
+        Self { parameters: M::default_parameters(def), inputs, rates, start_time: 0.0, time: 0.0 }
     }
 }
 
@@ -148,6 +148,8 @@ impl<M: Model> Clone for Values<M> {
 
 /// One instance.
 pub struct Instance<M: Model> {
+    /// What the model is made over.
+    def: &'static M::Definition,
     sink: Box<dyn Sink>,
     categories: [bool; LOG_CATEGORIES.len()],
     mode: Mode,
@@ -161,13 +163,13 @@ pub struct Instance<M: Model> {
 }
 
 /// The variable of value reference `vr`.
-pub fn variable<M: Model>(vr: u32) -> Option<&'static Variable<M>> {
-    M::variables().iter().find(|v| v.value_reference == vr)
+pub fn variable<M: Model>(def: &'static M::Definition, vr: u32) -> Option<&'static Variable<M>> {
+    M::variables(def).iter().find(|v| v.value_reference == vr)
 }
 
 /// Whether two parameter sets hold the same values bit for bit.
-fn same_parameters<M: Model>(a: &M::Parameters, b: &M::Parameters) -> bool {
-    M::variables().iter().all(|v| match v.kind {
+fn same_parameters<M: Model>(def: &'static M::Definition, a: &M::Parameters, b: &M::Parameters) -> bool {
+    M::variables(def).iter().all(|v| match &v.kind {
         Kind::RealParameter { get, .. } => get(a).to_bits() == get(b).to_bits(),
         Kind::BooleanParameter { get, .. } => get(a) == get(b),
         _ => true,
@@ -175,16 +177,22 @@ fn same_parameters<M: Model>(a: &M::Parameters, b: &M::Parameters) -> bool {
 }
 
 impl<M: Model> Instance<M> {
-    /// A new instance at the start values.
-    pub fn new(sink: Box<dyn Sink>, logging_on: bool) -> Self {
+    /// A new instance of `def` at the start values.
+    pub fn new(def: &'static M::Definition, sink: Box<dyn Sink>, logging_on: bool) -> Self {
         Self {
+            def,
             sink,
             categories: [logging_on; LOG_CATEGORIES.len()],
             mode: Mode::Instantiated,
-            values: Values::start(),
+            values: Values::start(def),
             model: None,
             stop_time: None,
         }
+    }
+
+    /// What the model is made over.
+    pub fn definition(&self) -> &'static M::Definition {
+        self.def
     }
 
     /// Present mode.
@@ -261,7 +269,7 @@ impl<M: Model> Instance<M> {
     /// (the model checks every value).
     fn model(&mut self) -> Res<&mut M> {
         if self.model.is_none() {
-            self.model = Some(M::new(&self.values.parameters)?);
+            self.model = Some(M::new(self.def, &self.values.parameters)?);
             self.event("model built from the parameters");
         }
         Ok(self.model.as_mut().expect("just built"))
@@ -283,7 +291,7 @@ impl<M: Model> Instance<M> {
 
     /// Back to the state after instantiation (logging settings stay).
     pub fn reset(&mut self) -> Res {
-        self.values = Values::start();
+        self.values = Values::start(self.def);
         self.model = None;
         self.stop_time = None;
         self.mode = Mode::Instantiated;
@@ -302,7 +310,7 @@ impl<M: Model> Instance<M> {
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Res {
         for (&vr, &x) in vrs.iter().zip(values) {
             let v = self.settable(vr, "Real")?;
-            match v.kind {
+            match &v.kind {
                 Kind::RealParameter { get, set, .. } => {
                     self.parameter_settable(v.name)?;
                     if get(&self.values.parameters).to_bits() != x.to_bits() {
@@ -326,7 +334,7 @@ impl<M: Model> Instance<M> {
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Res {
         for (&vr, &x) in vrs.iter().zip(values) {
             let v = self.settable(vr, "Boolean")?;
-            match v.kind {
+            match &v.kind {
                 Kind::BooleanParameter { get, set } => {
                     self.parameter_settable(v.name)?;
                     if get(&self.values.parameters) != x {
@@ -346,8 +354,8 @@ impl<M: Model> Instance<M> {
         if vr == TIME_VALUE_REFERENCE {
             return Err("`time` is the independent variable: it cannot be set".into());
         }
-        let v = variable::<M>(vr).ok_or_else(|| format!("no {ty} variable has value reference {vr}"))?;
-        match v.kind {
+        let v = variable::<M>(self.def, vr).ok_or_else(|| format!("no {ty} variable has value reference {vr}"))?;
+        match &v.kind {
             Kind::RealOutput { .. } | Kind::BooleanOutput { .. } => {
                 Err(format!("`{}` is an output: it cannot be set", v.name))
             }
@@ -359,8 +367,8 @@ impl<M: Model> Instance<M> {
     /// `fmi2SetRealInputDerivatives`): each holds until set again.
     pub fn set_input_rates(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> Res {
         for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
-            let v = variable::<M>(vr).ok_or_else(|| format!("no Real variable has value reference {vr}"))?;
-            let Kind::RealInput { set, .. } = v.kind else {
+            let v = variable::<M>(self.def, vr).ok_or_else(|| format!("no Real variable has value reference {vr}"))?;
+            let Kind::RealInput { set, .. } = &v.kind else {
                 return Err(format!("`{}` is not a continuous Real input", v.name));
             };
             if order != 1 {
@@ -385,8 +393,8 @@ impl<M: Model> Instance<M> {
                 *o = self.values.time;
                 continue;
             }
-            let v = variable::<M>(vr).ok_or_else(|| format!("no Real variable has value reference {vr}"))?;
-            *o = match v.kind {
+            let v = variable::<M>(self.def, vr).ok_or_else(|| format!("no Real variable has value reference {vr}"))?;
+            *o = match &v.kind {
                 Kind::RealParameter { get, .. } => get(&self.values.parameters),
                 Kind::RealInput { get, .. } => get(&self.values.inputs),
                 Kind::RealOutput { get, .. } => get(self.model()?),
@@ -399,8 +407,9 @@ impl<M: Model> Instance<M> {
     /// Reads Boolean variables.
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Res {
         for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
-            let v = variable::<M>(vr).ok_or_else(|| format!("no Boolean variable has value reference {vr}"))?;
-            *o = match v.kind {
+            let v =
+                variable::<M>(self.def, vr).ok_or_else(|| format!("no Boolean variable has value reference {vr}"))?;
+            *o = match &v.kind {
                 Kind::BooleanParameter { get, .. } => get(&self.values.parameters),
                 Kind::BooleanInput { get, .. } => get(&self.values.inputs),
                 Kind::BooleanOutput { get } => get(self.model()?),
@@ -453,7 +462,12 @@ impl<M: Model> Instance<M> {
 
     /// The present state (`GetFMUstate`).
     pub fn snapshot(&self) -> Snapshot<M> {
-        Snapshot { mode: self.mode, values: self.values.clone(), state: self.model.as_ref().map(|m| m.state()) }
+        Snapshot {
+            def: self.def,
+            mode: self.mode,
+            values: self.values.clone(),
+            state: self.model.as_ref().map(|m| m.state()),
+        }
     }
 
     /// Continues from a saved state, also one of another instance or
@@ -461,7 +475,10 @@ impl<M: Model> Instance<M> {
     /// differ; it then continues bit for bit, as everything else is built
     /// from the parameters.
     pub fn restore(&mut self, s: &Snapshot<M>) -> Res {
-        if !same_parameters::<M>(&self.values.parameters, &s.values.parameters) {
+        if layout_hash::<M>(s.def) != layout_hash::<M>(self.def) {
+            return Err("the FMU state is of an instance with other variables (another rotor)".into());
+        }
+        if !same_parameters::<M>(self.def, &self.values.parameters, &s.values.parameters) {
             self.model = None;
         }
         self.values = s.values.clone();
@@ -477,6 +494,7 @@ impl<M: Model> Instance<M> {
 
 /// A saved FMU state: mode, values, and the model's state bytes.
 pub struct Snapshot<M: Model> {
+    def: &'static M::Definition,
     mode: Mode,
     values: Values<M>,
     state: Option<Vec<u8>>,
@@ -484,7 +502,7 @@ pub struct Snapshot<M: Model> {
 
 impl<M: Model> Clone for Snapshot<M> {
     fn clone(&self) -> Self {
-        Self { mode: self.mode, values: self.values.clone(), state: self.state.clone() }
+        Self { def: self.def, mode: self.mode, values: self.values.clone(), state: self.state.clone() }
     }
 }
 
@@ -492,7 +510,7 @@ const SNAPSHOT_MAGIC: &[u8; 8] = b"FMUSTAT1";
 
 /// A hash of the model's identifier and variables: a serialized state of
 /// another model, or of another interface, is refused.
-fn layout_hash<M: Model>() -> u64 {
+fn layout_hash<M: Model>(def: &'static M::Definition) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     let mut eat = |bytes: &[u8]| {
         for &b in bytes {
@@ -500,12 +518,12 @@ fn layout_hash<M: Model>() -> u64 {
         }
     };
     eat(M::INFO.identifier.as_bytes());
-    for v in M::variables() {
+    for v in M::variables(def) {
         eat(v.name.as_bytes());
         eat(&v.value_reference.to_le_bytes());
         eat(&[kind_code(&v.kind)]);
     }
-    eat(&(M::STATE_BYTES as u64).to_le_bytes());
+    eat(&(M::state_bytes(def) as u64).to_le_bytes());
     h
 }
 
@@ -522,8 +540,12 @@ fn kind_code<M: Model>(k: &Kind<M>) -> u8 {
 
 impl<M: Model> Snapshot<M> {
     /// Size of [`Self::to_bytes`].
-    pub fn bytes() -> usize {
-        let values: usize = M::variables()
+    pub fn bytes(&self) -> usize {
+        Self::bytes_of(self.def)
+    }
+
+    fn bytes_of(def: &'static M::Definition) -> usize {
+        let values: usize = M::variables(def)
             .iter()
             .map(|v| match v.kind {
                 Kind::RealParameter { .. } => 8,
@@ -532,21 +554,22 @@ impl<M: Model> Snapshot<M> {
                 _ => 0,
             })
             .sum();
-        8 + 8 + 1 + 16 + values + 1 + M::STATE_BYTES
+        8 + 8 + 1 + 16 + values + 1 + M::state_bytes(def)
     }
 
     /// The portable byte form: little-endian doubles, no pointers.
     pub fn to_bytes(&self) -> Vec<u8> {
-        let mut out = Vec::with_capacity(Self::bytes());
+        let def = self.def;
+        let mut out = Vec::with_capacity(Self::bytes_of(def));
         out.extend_from_slice(SNAPSHOT_MAGIC);
-        out.extend_from_slice(&layout_hash::<M>().to_le_bytes());
+        out.extend_from_slice(&layout_hash::<M>(def).to_le_bytes());
         out.push(self.mode as u8);
         let v = &self.values;
         for x in [v.start_time, v.time] {
             out.extend_from_slice(&x.to_le_bytes());
         }
-        for var in M::variables() {
-            match var.kind {
+        for var in M::variables(def) {
+            match &var.kind {
                 Kind::RealParameter { get, .. } => out.extend_from_slice(&get(&v.parameters).to_le_bytes()),
                 Kind::BooleanParameter { get, .. } => out.push(get(&v.parameters) as u8),
                 Kind::RealInput { get, .. } => {
@@ -558,24 +581,28 @@ impl<M: Model> Snapshot<M> {
             }
         }
         match &self.state {
-            Some(s) if s.len() == M::STATE_BYTES => {
+            Some(s) if s.len() == M::state_bytes(def) => {
                 out.push(1);
                 out.extend_from_slice(s);
             }
             _ => {
                 out.push(0);
-                out.resize(out.len() + M::STATE_BYTES, 0);
+                out.resize(out.len() + M::state_bytes(def), 0);
             }
         }
         out
     }
 
     /// Back from [`Self::to_bytes`], checking every field.
-    pub fn from_bytes(b: &[u8]) -> Res<Self> {
-        if b.len() != Self::bytes() {
-            return Err(format!("a serialized FMU state of this model is {} bytes, got {}", Self::bytes(), b.len()));
+    pub fn from_bytes(def: &'static M::Definition, b: &[u8]) -> Res<Self> {
+        if b.len() != Self::bytes_of(def) {
+            return Err(format!(
+                "a serialized FMU state of this model is {} bytes, got {}",
+                Self::bytes_of(def),
+                b.len()
+            ));
         }
-        if &b[..8] != SNAPSHOT_MAGIC || b[8..16] != layout_hash::<M>().to_le_bytes() {
+        if &b[..8] != SNAPSHOT_MAGIC || b[8..16] != layout_hash::<M>(def).to_le_bytes() {
             return Err("the bytes are not a serialized FMU state of this model (header mismatch)".into());
         }
         let mode = match b[16] {
@@ -587,11 +614,11 @@ impl<M: Model> Snapshot<M> {
             m => return Err(format!("mode {m} in the serialized FMU state is not a mode a state is saved in")),
         };
         let mut r = Reader { b, at: 17 };
-        let mut values = Values::<M>::start();
+        let mut values = Values::<M>::start(def);
         values.start_time = r.real("the start time", true)?;
         values.time = r.real("the time", true)?;
-        for var in M::variables() {
-            match var.kind {
+        for var in M::variables(def) {
+            match &var.kind {
                 // Parameters are checked when the model is built from them.
                 Kind::RealParameter { set, .. } => set(&mut values.parameters, r.real(var.name, false)?),
                 Kind::RealInput { set, .. } => {
@@ -604,7 +631,7 @@ impl<M: Model> Snapshot<M> {
             }
         }
         let state = r.boolean()?.then(|| b[r.at..].to_vec());
-        Ok(Self { mode, values, state })
+        Ok(Self { def, mode, values, state })
     }
 }
 

@@ -17,24 +17,30 @@ pub enum StepFailure {
     Error(String),
 }
 
-/// How a variable is read and written, by kind. The function pointers map
-/// FMI values onto the model's own types.
+/// Reads a value of type `V` from a `T`.
+pub type Get<T, V> = Box<dyn Fn(&T) -> V + Send + Sync>;
+/// Writes a value of type `V` into a `T`.
+pub type Set<T, V> = Box<dyn Fn(&mut T, V) + Send + Sync>;
+
+/// How a variable is read and written, by kind. The accessors map FMI
+/// values onto the model's own types (closures: a table made from a
+/// definition reads element `i`'s field).
 pub enum Kind<M: Model> {
     /// A Real (Float64) parameter, fixed after initialization.
     RealParameter {
         /// Unit (`"1"`: dimensionless).
         unit: &'static str,
         /// Reads the value.
-        get: fn(&M::Parameters) -> f64,
+        get: Get<M::Parameters, f64>,
         /// Writes the value (checked when the model is built).
-        set: fn(&mut M::Parameters, f64),
+        set: Set<M::Parameters, f64>,
     },
     /// A Boolean parameter, fixed after initialization.
     BooleanParameter {
         /// Reads the value.
-        get: fn(&M::Parameters) -> bool,
+        get: Get<M::Parameters, bool>,
         /// Writes the value.
-        set: fn(&mut M::Parameters, bool),
+        set: Set<M::Parameters, bool>,
     },
     /// A continuous Real input. The value set before a step is the input at
     /// the step's start; the shell passes its first time derivative too
@@ -45,28 +51,28 @@ pub enum Kind<M: Model> {
         /// Display unit (one of [`ModelInfo::display_units`]).
         display_unit: Option<&'static str>,
         /// Reads the value.
-        get: fn(&M::Inputs) -> f64,
+        get: Get<M::Inputs, f64>,
         /// Writes the value (the shell refuses NaN and infinities).
-        set: fn(&mut M::Inputs, f64),
+        set: Set<M::Inputs, f64>,
     },
     /// A discrete Boolean input, held over a step.
     BooleanInput {
         /// Reads the value.
-        get: fn(&M::Inputs) -> bool,
+        get: Get<M::Inputs, bool>,
         /// Writes the value.
-        set: fn(&mut M::Inputs, bool),
+        set: Set<M::Inputs, bool>,
     },
     /// A continuous Real output.
     RealOutput {
         /// Unit.
         unit: &'static str,
         /// Reads the value from the model.
-        get: fn(&M) -> f64,
+        get: Get<M, f64>,
     },
     /// A discrete Boolean output.
     BooleanOutput {
         /// Reads the value from the model.
-        get: fn(&M) -> bool,
+        get: Get<M, bool>,
     },
 }
 
@@ -147,30 +153,59 @@ pub struct ModelInfo {
 }
 
 /// A model the FMI shell can export.
+///
+/// A model is made over a [`Model::Definition`], read when an instance is
+/// made: `()` for a model whose variables are written in its code, a rotor
+/// read from the FMU's `resources/` for one whose variables come from a
+/// file. Definitions are `'static`: a model keeps each one it reads for
+/// the life of the process (one per FMU a process loads).
 pub trait Model: Sized + 'static {
     /// The parameters, in the model's own type.
     type Parameters: Clone;
     /// The inputs at a communication point, in the model's own type.
     type Inputs: Clone + Copy;
+    /// What the model is made over.
+    type Definition: Sync + 'static;
 
     /// Name, identifier, documentation.
     const INFO: ModelInfo;
 
+    /// Reads the definition from the FMU's resources folder (`None`: the
+    /// master gave none); the error says what is missing or wrong.
+    fn define(resources: Option<&std::path::Path>) -> Result<&'static Self::Definition, String>;
+
+    /// The `modelName` of a definition (by default [`ModelInfo::name`]).
+    fn name(_definition: &Self::Definition) -> String {
+        Self::INFO.name.into()
+    }
+
+    /// The model description's one sentence of a definition (by default
+    /// [`ModelInfo::description`]).
+    fn description(_definition: &Self::Definition) -> String {
+        Self::INFO.description.into()
+    }
+
+    /// The model's part of the documentation page of a definition (by
+    /// default [`ModelInfo::documentation`]).
+    fn documentation(_definition: &Self::Definition) -> String {
+        Self::INFO.documentation.into()
+    }
+
     /// Size of [`Model::state`], bytes.
-    const STATE_BYTES: usize;
+    fn state_bytes(definition: &Self::Definition) -> usize;
 
     /// Every variable (without the shell's `time`).
-    fn variables() -> &'static [Variable<Self>];
+    fn variables(definition: &'static Self::Definition) -> &'static [Variable<Self>];
 
     /// The parameters' start values.
-    fn default_parameters() -> Self::Parameters;
+    fn default_parameters(definition: &Self::Definition) -> Self::Parameters;
 
     /// The inputs' start values.
     fn default_inputs() -> Self::Inputs;
 
     /// Builds the model at its initial state; the error names the parameter
     /// that is wrong and why.
-    fn new(parameters: &Self::Parameters) -> Result<Self, String>;
+    fn new(definition: &'static Self::Definition, parameters: &Self::Parameters) -> Result<Self, String>;
 
     /// Advances the model by `h` seconds (positive, finite). `inputs` are the
     /// inputs at the step's start; `rates` hold, in the Real inputs' fields,
@@ -179,7 +214,7 @@ pub trait Model: Sized + 'static {
     /// be as it was before the call, and its outputs finite.
     fn step(&mut self, h: f64, inputs: &Self::Inputs, rates: &Self::Inputs) -> Result<(), StepFailure>;
 
-    /// The dynamic state, [`Model::STATE_BYTES`] portable bytes: with the
+    /// The dynamic state, [`Model::state_bytes`] portable bytes: with the
     /// parameters, everything needed to continue bit for bit.
     fn state(&self) -> Vec<u8>;
 

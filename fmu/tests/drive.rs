@@ -17,7 +17,7 @@ fn steps() -> Vec<(f64, f64, f64)> {
 #[test]
 fn a_step_is_the_drive_crates_step_bit_for_bit() {
     let p = rotorbed_drive::Parameters { setpoint_ramp_time: 0.1, ..Default::default() };
-    let mut fmu = Drive::new(&p).unwrap();
+    let mut fmu = Drive::new(&(), &p).unwrap();
     let mut crate_drive = rotorbed_drive::Drive::new(p).unwrap();
     let mut limited = 0;
     for (h, load, rate) in steps() {
@@ -32,15 +32,15 @@ fn a_step_is_the_drive_crates_step_bit_for_bit() {
 
 #[test]
 fn the_table_reads_the_outputs_and_writes_the_parameters_it_names() {
-    let vars = Drive::variables();
-    let mut fmu = Drive::new(&Drive::default_parameters()).unwrap();
+    let vars = Drive::variables(&());
+    let mut fmu = Drive::new(&(), &Drive::default_parameters(&())).unwrap();
     fmu.step(0.05, &Inputs { load_torque: 0.02 }, &Inputs { load_torque: 0.0 }).unwrap();
     let o = *fmu.outputs();
     let fields = [o.speed, o.angle, o.current, o.voltage, o.torque, o.torque_mean, o.speed_setpoint];
     for (i, out) in REAL_OUTPUTS.iter().enumerate() {
         let v = vars.iter().find(|v| v.name == out.name).unwrap();
         assert_eq!(v.value_reference, 2 + i as u32);
-        let Kind::RealOutput { get, .. } = v.kind else { panic!("{} is not a Real output", v.name) };
+        let Kind::RealOutput { get, .. } = &v.kind else { panic!("{} is not a Real output", v.name) };
         assert_eq!(get(&fmu), fields[i], "{}", out.name);
     }
     assert!(fields.iter().all(|x| *x != 0.0), "{fields:?}");
@@ -51,8 +51,8 @@ fn the_table_reads_the_outputs_and_writes_the_parameters_it_names() {
     for (i, p) in REAL_PARAMETERS.iter().enumerate() {
         let v = vars.iter().find(|v| v.value_reference == VR_REAL_PARAMETERS + i as u32).unwrap();
         assert_eq!(v.name, p.name);
-        let Kind::RealParameter { set, get, .. } = v.kind else { panic!("{} is not a parameter", v.name) };
-        let mut params = Drive::default_parameters();
+        let Kind::RealParameter { set, get, .. } = &v.kind else { panic!("{} is not a parameter", v.name) };
+        let mut params = Drive::default_parameters(&());
         set(&mut params, 0.123);
         assert_eq!(params.real(p.name), Some(0.123));
         assert_eq!(get(&params), 0.123);
@@ -61,14 +61,14 @@ fn the_table_reads_the_outputs_and_writes_the_parameters_it_names() {
 
 #[test]
 fn states_continue_bit_for_bit_and_bad_bytes_are_refused() {
-    let p = Drive::default_parameters();
-    let mut a = Drive::new(&p).unwrap();
+    let p = Drive::default_parameters(&());
+    let mut a = Drive::new(&(), &p).unwrap();
     let (held, ramp) = (Inputs { load_torque: 0.05 }, Inputs { load_torque: 1.0 });
     a.step(0.1, &held, &ramp).unwrap();
     let saved = a.state();
-    assert_eq!(saved.len(), Drive::STATE_BYTES);
+    assert_eq!(saved.len(), Drive::state_bytes(&()));
     a.step(0.1, &held, &ramp).unwrap();
-    let mut b = Drive::new(&p).unwrap();
+    let mut b = Drive::new(&(), &p).unwrap();
     b.set_state(&saved).unwrap();
     b.step(0.1, &held, &ramp).unwrap();
     assert_eq!(a.outputs(), b.outputs());
@@ -83,9 +83,9 @@ fn states_continue_bit_for_bit_and_bad_bytes_are_refused() {
 #[test]
 fn bad_parameters_and_steps_are_refused_by_name() {
     let p = rotorbed_drive::Parameters { resistance: 0.0, ..Default::default() };
-    let e = Drive::new(&p).err().unwrap();
+    let e = Drive::new(&(), &p).err().unwrap();
     assert!(e.contains("motor.resistance"), "{e}");
-    let mut d = Drive::new(&Drive::default_parameters()).unwrap();
+    let mut d = Drive::new(&(), &Drive::default_parameters(&())).unwrap();
     let e = d.step(1e300, &Inputs { load_torque: 0.0 }, &Inputs { load_torque: 0.0 }).unwrap_err();
     assert!(matches!(e, StepFailure::Error(ref m) if m.contains("2^32")), "{e:?}");
 }

@@ -23,12 +23,12 @@ const FILES: [(&str, Version); 2] =
 fn committed_xml_is_the_generated_one() {
     for (path, v) in FILES {
         assert!(
-            committed(path) == description::xml::<Rotorbed>(v),
+            committed(path) == description::xml::<Rotorbed>(&(), v),
             "modelDescription/{path} is stale: run `cargo xtask model-description`"
         );
     }
     assert!(
-        committed("drive/modelDescription.xml") == description::xml::<rotorbed_fmu::drive::Drive>(Version::Fmi2),
+        committed("drive/modelDescription.xml") == description::xml::<rotorbed_fmu::drive::Drive>(&(), Version::Fmi2),
         "modelDescription/drive/modelDescription.xml is stale: run `cargo xtask model-description`"
     );
 }
@@ -76,7 +76,8 @@ fn every_variable_agrees_with_the_core_tables() {
         let root = doc.root_element();
         let fmi3 = version == Version::Fmi3;
         assert_eq!(root.attribute("fmiVersion"), Some(if fmi3 { "3.0" } else { "2.0" }));
-        let token = if fmi3 { description::fmi3_token::<Rotorbed>() } else { description::fmi2_guid::<Rotorbed>() };
+        let token =
+            if fmi3 { description::fmi3_token::<Rotorbed>(&()) } else { description::fmi2_guid::<Rotorbed>(&()) };
         assert_eq!(root.attribute(if fmi3 { "instantiationToken" } else { "guid" }), Some(token.as_str()));
         let cs = root.children().find(|n| n.has_tag_name("CoSimulation")).expect("CoSimulation");
         assert_eq!(cs.attribute("modelIdentifier"), Some("rotorbed"));

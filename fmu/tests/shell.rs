@@ -41,6 +41,7 @@ const LIMIT: f64 = 1e6;
 impl Model for Integrator {
     type Parameters = Gains;
     type Inputs = Drive;
+    type Definition = ();
     const INFO: ModelInfo = ModelInfo {
         name: "integrator",
         identifier: "integrator",
@@ -52,9 +53,15 @@ impl Model for Integrator {
         direct_feedthrough: false,
         documentation: "<p>An integrator.</p>",
     };
-    const STATE_BYTES: usize = 8;
+    fn define(_: Option<&std::path::Path>) -> Result<&'static (), String> {
+        Ok(&())
+    }
 
-    fn variables() -> &'static [Variable<Self>] {
+    fn state_bytes(_: &()) -> usize {
+        8
+    }
+
+    fn variables(_: &'static ()) -> &'static [Variable<Self>] {
         static V: OnceLock<Vec<Variable<Integrator>>> = OnceLock::new();
         V.get_or_init(|| {
             vec![
@@ -65,27 +72,30 @@ impl Model for Integrator {
                     kind: Kind::RealInput {
                         unit: "m/s",
                         display_unit: Some("km/h"),
-                        get: |d: &Drive| d.u,
-                        set: |d: &mut Drive, x| d.u = x,
+                        get: Box::new(|d: &Drive| d.u),
+                        set: Box::new(|d: &mut Drive, x| d.u = x),
                     },
                 },
                 Variable {
                     name: "frozen",
                     value_reference: 2,
                     description: "x holds",
-                    kind: Kind::BooleanInput { get: |d: &Drive| d.frozen, set: |d: &mut Drive, x| d.frozen = x },
+                    kind: Kind::BooleanInput {
+                        get: Box::new(|d: &Drive| d.frozen),
+                        set: Box::new(|d: &mut Drive, x| d.frozen = x),
+                    },
                 },
                 Variable {
                     name: "x",
                     value_reference: 3,
                     description: "integral",
-                    kind: Kind::RealOutput { unit: "m", get: |m: &Integrator| m.x },
+                    kind: Kind::RealOutput { unit: "m", get: Box::new(|m: &Integrator| m.x) },
                 },
                 Variable {
                     name: "positive",
                     value_reference: 4,
                     description: "x > 0",
-                    kind: Kind::BooleanOutput { get: |m: &Integrator| m.x > 0.0 },
+                    kind: Kind::BooleanOutput { get: Box::new(|m: &Integrator| m.x > 0.0) },
                 },
                 Variable {
                     name: "gain",
@@ -93,8 +103,8 @@ impl Model for Integrator {
                     description: "gain",
                     kind: Kind::RealParameter {
                         unit: "1",
-                        get: |p: &Gains| p.gain,
-                        set: |p: &mut Gains, x| p.gain = x,
+                        get: Box::new(|p: &Gains| p.gain),
+                        set: Box::new(|p: &mut Gains, x| p.gain = x),
                     },
                 },
                 Variable {
@@ -102,15 +112,15 @@ impl Model for Integrator {
                     value_reference: 6,
                     description: "unused flag",
                     kind: Kind::BooleanParameter {
-                        get: |p: &Gains| p.frozen_at_start,
-                        set: |p: &mut Gains, x| p.frozen_at_start = x,
+                        get: Box::new(|p: &Gains| p.frozen_at_start),
+                        set: Box::new(|p: &mut Gains, x| p.frozen_at_start = x),
                     },
                 },
             ]
         })
     }
 
-    fn default_parameters() -> Gains {
+    fn default_parameters(_: &()) -> Gains {
         Gains { gain: 1.0, frozen_at_start: false }
     }
 
@@ -118,7 +128,7 @@ impl Model for Integrator {
         Drive { u: 0.0, frozen: false }
     }
 
-    fn new(p: &Gains) -> Result<Self, String> {
+    fn new(_: &'static (), p: &Gains) -> Result<Self, String> {
         if !(p.gain.is_finite() && p.gain > 0.0) {
             return Err(format!("parameter `gain` = {} is invalid: it must be positive", p.gain));
         }
@@ -196,7 +206,7 @@ impl Fmu {
             stepFinished: None,
             componentEnvironment: &mut *log as *mut Log as *mut c_void,
         };
-        let guid = std::ffi::CString::new(f2::guid::<M>()).unwrap();
+        let guid = std::ffi::CString::new(f2::guid::<M>(&())).unwrap();
         let c = unsafe {
             f2::fmi2Instantiate::<M>(
                 c"i".as_ptr(),
@@ -439,12 +449,12 @@ fn logging_follows_the_categories_and_errors_always_go_through() {
 
 #[test]
 fn the_description_of_another_model_declares_its_variables() {
-    let x2 = description::xml::<M>(Version::Fmi2);
+    let x2 = description::xml::<M>(&(), Version::Fmi2);
     assert!(x2.contains(r#"<DisplayUnit name="km/h" factor="3.6"/>"#));
     assert!(x2.contains(r#"name="frozen" valueReference="2" causality="input" variability="discrete""#));
-    let x3 = description::xml::<M>(Version::Fmi3);
+    let x3 = description::xml::<M>(&(), Version::Fmi3);
     assert!(x3.contains(r#"<Boolean name="positive" valueReference="4" causality="output" variability="discrete""#));
-    assert!(x3.contains(&format!(r#"instantiationToken="{}""#, f3::token::<M>())));
+    assert!(x3.contains(&format!(r#"instantiationToken="{}""#, f3::token::<M>(&()))));
 }
 
 /// A small deterministic generator (SplitMix64).
@@ -565,7 +575,7 @@ unsafe fn instantiate_fmi3(token: &std::ffi::CStr, event_mode: bool) -> *mut c_v
 
 #[test]
 fn fmi3_steps_report_the_last_successful_time_and_check_value_counts() {
-    let token = std::ffi::CString::new(f3::token::<M>()).unwrap();
+    let token = std::ffi::CString::new(f3::token::<M>(&())).unwrap();
     unsafe {
         let c = instantiate_fmi3(&token, false);
         assert!(!c.is_null());
@@ -638,7 +648,7 @@ fn no_step_goes_past_a_defined_stop_time() {
     assert_eq!(f.step(1.0), OK);
 
     // FMI 3.0: fmi3EnterInitializationMode(…, stopTimeDefined, stopTime).
-    let token = std::ffi::CString::new(f3::token::<M>()).unwrap();
+    let token = std::ffi::CString::new(f3::token::<M>(&())).unwrap();
     unsafe {
         let c = instantiate_fmi3(&token, false);
         assert_eq!(f3::fmi3EnterInitializationMode::<M>(c, false, 0.0, 2.0, true, 1.0), 3);

@@ -98,7 +98,7 @@ struct Fmu {
     reference: fn() -> Reference,
 }
 
-fn fmu<M: Model>(
+fn fmu<M: Model<Definition = ()>>(
     file: &'static str,
     version: Version,
     crate_name: &'static str,
@@ -112,8 +112,8 @@ fn fmu<M: Model>(
         exports,
         committed,
         identifier: M::INFO.identifier,
-        model_description: description::xml::<M>,
-        documentation: description::documentation::<M>,
+        model_description: |v| description::xml::<M>(&(), v),
+        documentation: |v| description::documentation::<M>(&(), v),
         reference: reference::<M>,
     }
 }
@@ -311,22 +311,22 @@ struct Reference {
 /// built at its start values, the inputs held, stepped from communication
 /// point to communication point of the grid `k·step`; the outputs at every
 /// point, written so that they read back to the same bits.
-fn reference<M: Model>() -> Reference {
+fn reference<M: Model<Definition = ()>>() -> Reference {
     let r = &M::INFO.reference;
-    let vars = M::variables();
+    let vars = M::variables(&());
     let mut inputs = M::default_inputs();
     let mut rates = inputs;
     for v in vars {
-        if let Kind::RealInput { set, .. } = v.kind {
+        if let Kind::RealInput { set, .. } = &v.kind {
             set(&mut rates, 0.0);
         }
     }
     for (name, value) in r.inputs {
         let v = vars.iter().find(|v| v.name == *name).unwrap_or_else(|| fail(&format!("no input `{name}`")));
-        let Kind::RealInput { set, .. } = v.kind else { fail(&format!("`{name}` is not a Real input")) };
+        let Kind::RealInput { set, .. } = &v.kind else { fail(&format!("`{name}` is not a Real input")) };
         set(&mut inputs, *value);
     }
-    let mut model = M::new(&M::default_parameters()).unwrap_or_else(|e| fail(&e));
+    let mut model = M::new(&(), &M::default_parameters(&())).unwrap_or_else(|e| fail(&e));
     let outputs: Vec<_> =
         vars.iter().filter(|v| matches!(v.kind, Kind::RealOutput { .. } | Kind::BooleanOutput { .. })).collect();
     let header: Vec<&str> = std::iter::once("time").chain(outputs.iter().map(|v| v.name)).collect();
@@ -342,7 +342,7 @@ fn reference<M: Model>() -> Reference {
         }
         let mut row = vec![real_text(grid(k))];
         for v in &outputs {
-            row.push(match v.kind {
+            row.push(match &v.kind {
                 Kind::RealOutput { get, .. } => real_text(get(&model)),
                 Kind::BooleanOutput { get } => (get(&model) as u8).to_string(),
                 _ => unreachable!(),

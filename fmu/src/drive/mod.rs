@@ -84,8 +84,8 @@ fn variables() -> Vec<Variable<Drive>> {
         kind: Kind::RealInput {
             unit: "N.m",
             display_unit: None,
-            get: |u: &Inputs| u.load_torque,
-            set: |u: &mut Inputs, x| u.load_torque = x,
+            get: Box::new(|u: &Inputs| u.load_torque),
+            set: Box::new(|u: &mut Inputs, x| u.load_torque = x),
         },
     }];
     macro_rules! real_outputs {
@@ -94,7 +94,7 @@ fn variables() -> Vec<Variable<Drive>> {
                 name: REAL_OUTPUTS[$i].name,
                 value_reference: 2 + $i,
                 description: REAL_OUTPUTS[$i].description,
-                kind: Kind::RealOutput { unit: REAL_OUTPUTS[$i].unit, get: |m: &Drive| (REAL_OUTPUTS[$i].get)(&m.outputs) },
+                kind: Kind::RealOutput { unit: REAL_OUTPUTS[$i].unit, get: Box::new(|m: &Drive| (REAL_OUTPUTS[$i].get)(&m.outputs)) },
             });
         )*};
     }
@@ -103,14 +103,14 @@ fn variables() -> Vec<Variable<Drive>> {
         name: "voltage_limited",
         value_reference: VR_VOLTAGE_LIMITED,
         description: "The controller asks for more than the supply voltage",
-        kind: Kind::BooleanOutput { get: |m: &Drive| m.outputs.voltage_limited },
+        kind: Kind::BooleanOutput { get: Box::new(|m: &Drive| m.outputs.voltage_limited) },
     });
     for (i, p) in REAL_PARAMETERS.iter().enumerate() {
         v.push(Variable {
             name: p.name,
             value_reference: VR_REAL_PARAMETERS + i as u32,
             description: p.description,
-            kind: Kind::RealParameter { unit: p.unit, get: p.get, set: p.set },
+            kind: Kind::RealParameter { unit: p.unit, get: Box::new(p.get), set: Box::new(p.set) },
         });
     }
     v
@@ -119,6 +119,8 @@ fn variables() -> Vec<Variable<Drive>> {
 impl Model for Drive {
     type Parameters = Parameters;
     type Inputs = Inputs;
+    /// Its variables are written in the code.
+    type Definition = ();
 
     const INFO: ModelInfo = ModelInfo {
         name: "rotorbed_drive",
@@ -139,14 +141,20 @@ impl Model for Drive {
         documentation: include_str!("documentation.html"),
     };
 
-    const STATE_BYTES: usize = State::BYTES;
+    fn define(_resources: Option<&std::path::Path>) -> Result<&'static (), String> {
+        Ok(&())
+    }
 
-    fn variables() -> &'static [Variable<Self>] {
+    fn state_bytes(_: &()) -> usize {
+        State::BYTES
+    }
+
+    fn variables(_: &'static ()) -> &'static [Variable<Self>] {
         static VARIABLES: OnceLock<Vec<Variable<Drive>>> = OnceLock::new();
         VARIABLES.get_or_init(variables)
     }
 
-    fn default_parameters() -> Parameters {
+    fn default_parameters(_: &()) -> Parameters {
         Parameters::default()
     }
 
@@ -155,7 +163,7 @@ impl Model for Drive {
     }
 
     /// The drive in the steady state of its set-point at t = 0, without load.
-    fn new(parameters: &Parameters) -> Result<Self, String> {
+    fn new(_: &'static (), parameters: &Parameters) -> Result<Self, String> {
         let drive = rotorbed_drive::Drive::new(*parameters).map_err(|e| e.to_string())?;
         let outputs = drive.outputs();
         Ok(Self { drive, outputs })

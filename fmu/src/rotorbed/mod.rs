@@ -105,8 +105,8 @@ fn variables() -> Vec<Variable<Rotorbed>> {
         kind: Kind::RealInput {
             unit: "rad/s",
             display_unit: Some("rpm"),
-            get: |u: &Inputs| u.speed,
-            set: |u: &mut Inputs, x| u.speed = x,
+            get: Box::new(|u: &Inputs| u.speed),
+            set: Box::new(|u: &mut Inputs, x| u.speed = x),
         },
     }];
     // Output i reads field i of the core's outputs: the table's getters are
@@ -117,7 +117,7 @@ fn variables() -> Vec<Variable<Rotorbed>> {
                 name: REAL_OUTPUTS[$i].name,
                 value_reference: REAL_OUTPUTS[$i].value_reference,
                 description: REAL_OUTPUTS[$i].description,
-                kind: Kind::RealOutput { unit: REAL_OUTPUTS[$i].unit, get: |m: &Rotorbed| (REAL_OUTPUTS[$i].get)(&m.outputs) },
+                kind: Kind::RealOutput { unit: REAL_OUTPUTS[$i].unit, get: Box::new(|m: &Rotorbed| (REAL_OUTPUTS[$i].get)(&m.outputs)) },
             });
         )*};
     }
@@ -126,14 +126,14 @@ fn variables() -> Vec<Variable<Rotorbed>> {
         name: RUB_CONTACT_NAME,
         value_reference: VR_RUB_CONTACT,
         description: "Disc 2 touches the casing",
-        kind: Kind::BooleanOutput { get: |m: &Rotorbed| m.outputs.rub_contact },
+        kind: Kind::BooleanOutput { get: Box::new(|m: &Rotorbed| m.outputs.rub_contact) },
     });
     for (i, p) in REAL_PARAMETERS.iter().enumerate() {
         v.push(Variable {
             name: p.name,
             value_reference: VR_REAL_PARAMETERS + i as u32,
             description: p.description,
-            kind: Kind::RealParameter { unit: p.unit, get: p.get, set: p.set },
+            kind: Kind::RealParameter { unit: p.unit, get: Box::new(p.get), set: Box::new(p.set) },
         });
     }
     for (i, p) in BOOLEAN_PARAMETERS.iter().enumerate() {
@@ -141,7 +141,7 @@ fn variables() -> Vec<Variable<Rotorbed>> {
             name: p.name,
             value_reference: VR_BOOLEAN_PARAMETERS + i as u32,
             description: p.description,
-            kind: Kind::BooleanParameter { get: p.get, set: p.set },
+            kind: Kind::BooleanParameter { get: Box::new(p.get), set: Box::new(p.set) },
         });
     }
     v
@@ -150,6 +150,8 @@ fn variables() -> Vec<Variable<Rotorbed>> {
 impl Model for Rotorbed {
     type Parameters = Parameters;
     type Inputs = Inputs;
+    /// Its variables are written in the code.
+    type Definition = ();
 
     const INFO: ModelInfo = ModelInfo {
         name: "rotorbed",
@@ -170,14 +172,20 @@ impl Model for Rotorbed {
         documentation: include_str!("documentation.html"),
     };
 
-    const STATE_BYTES: usize = State::BYTES;
+    fn define(_resources: Option<&std::path::Path>) -> Result<&'static (), String> {
+        Ok(&())
+    }
 
-    fn variables() -> &'static [Variable<Self>] {
+    fn state_bytes(_: &()) -> usize {
+        State::BYTES
+    }
+
+    fn variables(_: &'static ()) -> &'static [Variable<Self>] {
         static VARIABLES: OnceLock<Vec<Variable<Rotorbed>>> = OnceLock::new();
         VARIABLES.get_or_init(variables)
     }
 
-    fn default_parameters() -> Parameters {
+    fn default_parameters(_: &()) -> Parameters {
         Parameters::default()
     }
 
@@ -187,7 +195,7 @@ impl Model for Rotorbed {
 
     /// The rotor at rest in its static equilibrium at `initial_speed`; every
     /// parameter is checked, also those an option leaves unused.
-    fn new(parameters: &Parameters) -> Result<Self, String> {
+    fn new(_: &'static (), parameters: &Parameters) -> Result<Self, String> {
         let sim = Box::new(Simulator::new(*parameters).map_err(|e| e.to_string())?);
         let outputs = sim.outputs();
         Ok(Self { sim, outputs })
