@@ -580,3 +580,28 @@ fn simulate_of_the_paper_rotor_file_is_the_built_in_run() {
         }
     }
 }
+
+/// `rotorbed fmu` without the prebuilt binaries says where they come from;
+/// with a rotor file that is not one, it names the file.
+#[test]
+fn fmu_errors_name_what_is_missing() {
+    let dir = scratch("fmu");
+    let out = dir.join("x.fmu");
+    let o = rotorbed(&[
+        "fmu",
+        "--rotor",
+        "rotors/overhung.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--binaries",
+        dir.join("none").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("rotorbed_rotor.so") && err.contains("cargo xtask fmu"), "{err}");
+    assert!(!out.exists());
+    let o = rotorbed(&["fmu", "--rotor", "Cargo.toml", "--out", out.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("Cargo.toml") && err.lines().count() == 1, "{err}");
+}

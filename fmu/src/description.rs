@@ -107,10 +107,10 @@ fn roles<M: Model>(k: &Kind<M>) -> (&'static str, &'static str, Option<&'static 
 /// The start value as XML text (parameters and inputs).
 fn start<M: Model>(p: &M::Parameters, u: &M::Inputs, k: &Kind<M>) -> Option<String> {
     match k {
-        Kind::RealParameter { get, .. } => Some(real_text(get(&p))),
-        Kind::BooleanParameter { get, .. } => Some(get(&p).to_string()),
-        Kind::RealInput { get, .. } => Some(real_text(get(&u))),
-        Kind::BooleanInput { get, .. } => Some(get(&u).to_string()),
+        Kind::RealParameter { get, .. } => Some(real_text(get(p))),
+        Kind::BooleanParameter { get, .. } => Some(get(p).to_string()),
+        Kind::RealInput { get, .. } => Some(real_text(get(u))),
+        Kind::BooleanInput { get, .. } => Some(get(u).to_string()),
         _ => None,
     }
 }

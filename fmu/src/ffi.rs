@@ -339,6 +339,18 @@ mod tests {
     use crate::rotorbed::Rotorbed;
 
     #[test]
+    fn a_resource_uri_is_its_local_folder() {
+        let folder = |uri: &str| resource_folder(uri).map(|p| p.to_string_lossy().into_owned());
+        assert_eq!(folder("file:///tmp/fmu%20x/resources/").as_deref(), Some("/tmp/fmu x/resources/"));
+        assert_eq!(folder("file:/tmp/r").as_deref(), Some("/tmp/r"));
+        assert_eq!(folder("file://localhost/tmp/r").as_deref(), Some("/tmp/r"));
+        assert_eq!(folder("file:///C:/Users/a%C3%A9/r/").as_deref(), Some("C:/Users/aé/r/"));
+        for bad in ["", "/tmp/r", "http://host/r", "file://host/r", "file:///bad%2", "file:///bad%zz"] {
+            assert_eq!(folder(bad), None, "{bad}");
+        }
+    }
+
+    #[test]
     fn a_panic_inside_a_call_becomes_an_error_and_the_error_mode() {
         let functions = fmi2CallbackFunctions {
             logger: None,

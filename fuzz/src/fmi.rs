@@ -278,8 +278,11 @@ pub trait Fmi: Sized {
     /// for random calls (cycling through the pairs case by case).
     const TARGETED: bool = false;
 
-    /// Loads `library` (by symbol name) and reads `model_description`.
-    fn load(library: &Path, model_description: &Path) -> Result<Self, String>;
+    /// Loads `library` (by symbol name) and reads `model_description`;
+    /// `resources` is the FMU's resources folder, passed to every
+    /// instantiation meant to succeed (a rotor file's FMU reads its rotor
+    /// there; `None`: the FMU needs none).
+    fn load(library: &Path, model_description: &Path, resources: Option<&Path>) -> Result<Self, String>;
     /// What the fuzzer knows of the library.
     fn common(&self) -> &Common;
     /// The same, to add the pool.

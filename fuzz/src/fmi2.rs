@@ -66,6 +66,8 @@ pub struct Fmu {
     can_interpolate_inputs: bool,
     callbacks: Box<fmi2CallbackFunctions>,
     no_logger: Box<fmi2CallbackFunctions>,
+    /// `fmuResourceLocation`: the resources folder's file URI, or empty.
+    resources: CString,
 }
 
 /// The functions the fuzzer calls (the common and Co-Simulation ones).
@@ -156,8 +158,9 @@ impl Fmi for Fmu {
     const PLAIN: [&'static str; 5] =
         ["fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2SetReal", "fmi2DoStep", "fmi2Terminate"];
 
-    fn load(library: &Path, model_description: &Path) -> Result<Self, String> {
+    fn load(library: &Path, model_description: &Path, resources: Option<&Path>) -> Result<Self, String> {
         let md = Description::read(model_description)?;
+        let uri = resources.map(|r| format!("file://{}/", r.display())).unwrap_or_default();
         let guid = md.attribute(None, "guid").ok_or("the model description has no guid")?;
         let can_interpolate_inputs =
             md.attribute(Some("CoSimulation"), "canInterpolateInputs").as_deref() == Some("true");
@@ -182,6 +185,7 @@ impl Fmi for Fmu {
             can_interpolate_inputs,
             callbacks: callbacks(Some(fmi_sys::fmi2::logger::callback_logger_handler)),
             no_logger: callbacks(None),
+            resources: CString::new(uri).map_err(|e| e.to_string())?,
         })
     }
 
@@ -264,7 +268,7 @@ impl Fmi for Fmu {
                 _ => (fmu.guid.as_ptr(), fmi2Type_fmi2CoSimulation, ptr::null(), cname.as_ptr(), false),
             };
         // SAFETY: every pointer is NULL or valid for the call.
-        let c = unsafe { fmu.lib.fmi2Instantiate(instance_name, kind, guid, ptr::null(), functions, 0, 0) };
+        let c = unsafe { fmu.lib.fmi2Instantiate(instance_name, kind, guid, fmu.resources.as_ptr(), functions, 0, 0) };
         s.instantiated(report, f, variant, Some(variant < 90), fmi::Instance::new(c, name, logger));
     }
 
@@ -432,7 +436,7 @@ impl Fmi for Fmu {
                 cname.as_ptr(),
                 fmi2Type_fmi2CoSimulation,
                 self.guid.as_ptr(),
-                ptr::null(),
+                self.resources.as_ptr(),
                 &*self.callbacks,
                 0,
                 0,

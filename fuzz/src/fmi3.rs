@@ -59,6 +59,8 @@ pub struct Fmu {
     lib: Fmi3Binding,
     token: CString,
     common: Common,
+    /// `resourcePath`: the resources folder with its trailing separator.
+    resources: Option<CString>,
 }
 
 /// The capability flags of `<CoSimulation>` whose features the fuzzer
@@ -176,7 +178,7 @@ impl Fmi for Fmu {
     /// Loads `library` and reads `model_description`; refuses an FMU with
     /// a feature the fuzzer does not model (see [`NOT_MODELLED`], clocks,
     /// structural parameters) or without Co-Simulation and FMU states.
-    fn load(library: &Path, model_description: &Path) -> Result<Self, String> {
+    fn load(library: &Path, model_description: &Path, resources: Option<&Path>) -> Result<Self, String> {
         let md = Description::read(model_description)?;
         let token =
             md.attribute(None, "instantiationToken").ok_or("the model description has no instantiationToken")?;
@@ -200,6 +202,9 @@ impl Fmi for Fmu {
             lib,
             token: CString::new(token).map_err(|e| e.to_string())?,
             common: Common { exported: exported(library, &FUNCTIONS)?, variables: md.variables, pool: Vec::new() },
+            resources: resources
+                .map(|r| CString::new(format!("{}/", r.display())).map_err(|e| e.to_string()))
+                .transpose()?,
         })
     }
 
@@ -288,7 +293,12 @@ impl Fmi for Fmu {
         let variant = s.r.random_range(0..100);
         let logging_on = s.r.random_bool(0.3);
         let (visible, early_return) = (s.r.random_bool(0.1), s.r.random_bool(0.5));
-        let resource = if s.r.random_bool(0.5) { ptr::null() } else { c"file:///nonexistent/resources/".as_ptr() };
+        // An FMU that needs none is given none, or one that does not exist.
+        let resource = match &fmu.resources {
+            Some(r) => r.as_ptr(),
+            None if s.r.random_bool(0.5) => ptr::null(),
+            None => c"file:///nonexistent/resources/".as_ptr(),
+        };
         let log: fmi3LogMessageCallback = if (80..85).contains(&variant) { None } else { Some(logger) };
         let required = [1u32, 2];
         let (mut token, mut instance_name, mut event_mode) = (fmu.token.as_ptr(), name.as_ptr(), false);
@@ -468,7 +478,7 @@ impl Fmi for Fmu {
             self.lib.fmi3InstantiateCoSimulation(
                 name.as_ptr(),
                 self.token.as_ptr(),
-                ptr::null(),
+                self.resources.as_ref().map_or(ptr::null(), |r| r.as_ptr()),
                 false,
                 false,
                 false,

@@ -1,7 +1,7 @@
 //! `rotorbed`: the faulted-rotor test bed from the shell.
 
 use clap::{Parser, Subcommand};
-use rotorbed::cli::{campbell, modes, rotor, runup, simulate, sweep, validate};
+use rotorbed::cli::{campbell, fmu, modes, rotor, runup, simulate, sweep, validate};
 
 /// A dual-disc flexible rotor on two short journal bearings, with pedestal
 /// looseness and disc-casing rub: natural frequencies, Campbell diagram,
@@ -34,6 +34,8 @@ enum Command {
     /// Checks a rotor file, prints what it describes and its models' sizes,
     /// and draws it (PNG).
     Rotor(rotor::Args),
+    /// Writes the Co-Simulation FMU (FMI 2.0 or 3.0) of a rotor file.
+    Fmu(fmu::Args),
 }
 
 fn main() {
@@ -46,6 +48,7 @@ fn main() {
         Command::Runup(a) => runup::run(a),
         Command::Validate(a) => validate::run(a),
         Command::Rotor(a) => rotor::run(a),
+        Command::Fmu(a) => fmu::run(a),
     };
     if let Err(e) = result {
         eprintln!("rotorbed: {e}");

@@ -9,6 +9,7 @@ macro_rules! say {
 }
 
 pub mod campbell;
+pub mod fmu;
 pub mod modes;
 pub mod report;
 pub mod rotor;

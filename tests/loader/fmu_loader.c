@@ -76,6 +76,13 @@ static void log_fmi2(void *env, const char *name, int status, const char *catego
     fprintf(stderr, "[%d %s] %s\n", status, category, message);
 }
 
+/* The FMU's resources (FMI 2.0: a file URI, FMI 3.0: a path), from the
+   environment variable FMU_RESOURCES; empty without it. */
+static const char *resources(void) {
+    const char *r = getenv("FMU_RESOURCES");
+    return r ? r : "";
+}
+
 static void run2(const char *guid, int steps, double speed, unsigned speed_vr, unsigned bool_vr, const unsigned *vrs,
                  size_t n) {
     fmi2Component (*instantiate)(const char *, int, const char *, const char *, const fmi2CallbackFunctions *, int,
@@ -89,7 +96,7 @@ static void run2(const char *guid, int steps, double speed, unsigned speed_vr, u
     int (*do_step)(fmi2Component, double, double, int) = need("fmi2DoStep");
     void (*free_instance)(fmi2Component) = need("fmi2FreeInstance");
     fmi2CallbackFunctions cb = {log_fmi2, calloc, free, NULL, NULL};
-    fmi2Component c = instantiate("loader", 1, guid, "", &cb, 0, 0);
+    fmi2Component c = instantiate("loader", 1, guid, resources(), &cb, 0, 0);
     if (!c) {
         fprintf(stderr, "fmi2Instantiate failed\n");
         exit(3);
@@ -133,7 +140,7 @@ static void run3(const char *token, int steps, double speed, unsigned speed_vr, 
     int (*get_boolean)(fmi3Instance, const unsigned *, size_t, bool *, size_t) = need("fmi3GetBoolean");
     int (*do_step)(fmi3Instance, double, double, bool, bool *, bool *, bool *, double *) = need("fmi3DoStep");
     void (*free_instance)(fmi3Instance) = need("fmi3FreeInstance");
-    fmi3Instance c = instantiate("loader", token, "", false, false, false, false, NULL, 0, NULL, log_fmi3, NULL);
+    fmi3Instance c = instantiate("loader", token, resources(), false, false, false, false, NULL, 0, NULL, log_fmi3, NULL);
     if (!c) {
         fprintf(stderr, "fmi3InstantiateCoSimulation failed\n");
         exit(3);

@@ -43,11 +43,11 @@ def build(tmp_path_factory):
     return d
 
 
-def args(fmu, version):
+def args(fmu, version, contact="rub.contact", outputs=REAL_OUTPUTS):
     md = read_model_description(str(fmu))
     token = md.guid if version == "2" else md.instantiationToken
     vr = {v.name: v.valueReference for v in md.modelVariables}
-    return [version, token, "1.0", "3000", str(vr["speed"]), str(vr["rub.contact"])] + [str(vr[n]) for n in REAL_OUTPUTS]
+    return [version, token, "1.0", "3000", str(vr["speed"]), str(vr[contact])] + [str(vr[n]) for n in outputs]
 
 
 def extract(fmu, folder, name, d):
@@ -56,22 +56,23 @@ def extract(fmu, folder, name, d):
     return d / name
 
 
-def run_linux(build, fmu, version, folder):
+def run_linux(build, fmu, version, folder, name="rotorbed", arguments=None, env=None):
     (build / folder).mkdir(exist_ok=True)
-    so = extract(fmu, folder, "rotorbed.so", build / folder)
-    out = subprocess.run([str(build / "fmu_loader"), str(so)] + args(fmu, version), capture_output=True, text=True,
-                         check=True)
+    so = extract(fmu, folder, f"{name}.so", build / folder)
+    out = subprocess.run([str(build / "fmu_loader"), str(so)] + (arguments or args(fmu, version)), capture_output=True,
+                         text=True, check=True, env=dict(os.environ, **(env or {})))
     return out.stdout
 
 
-def run_wine(build, fmu, version, folder):
+def run_wine(build, fmu, version, folder, name="rotorbed", arguments=None, env=None):
     d = build / folder
     d.mkdir(exist_ok=True)
-    dll = extract(fmu, folder, "rotorbed.dll", d)
+    dll = extract(fmu, folder, f"{name}.dll", d)
     for f in ("fmu_loader.exe", "bcryptprimitives.dll"):
         shutil.copy(build / f, d / f)
-    env = dict(os.environ, WINEDEBUG="-all", WINEPREFIX=str(TARGET / "wine-prefix"), WINEDLLOVERRIDES="mscoree,mshtml=")
-    out = subprocess.run([WINE, str(d / "fmu_loader.exe"), dll.name] + args(fmu, version), cwd=d,
+    env = dict(os.environ, WINEDEBUG="-all", WINEPREFIX=str(TARGET / "wine-prefix"), WINEDLLOVERRIDES="mscoree,mshtml=",
+               **(env or {}))
+    out = subprocess.run([WINE, str(d / "fmu_loader.exe"), dll.name] + (arguments or args(fmu, version)), cwd=d,
                          capture_output=True, text=True, env=env, timeout=600)
     assert out.returncode == 0, out.stderr
     return out.stdout
@@ -110,3 +111,31 @@ def test_dll_exports_exactly_the_fmi_functions_and_imports_only_windows_dlls(bui
     imports = {line.split(":")[1].strip().lower() for line in text.splitlines() if "DLL Name:" in line}
     assert imports <= SYSTEM_DLLS, imports - SYSTEM_DLLS
     print(f"{fmu.name}: {windows}/rotorbed.dll {dll.stat().st_size} bytes, imports {sorted(imports)}")
+
+
+@pytest.mark.parametrize("version,linux,windows", [("2", "linux64", "win64"), ("3", "x86_64-linux", "x86_64-windows")],
+                         ids=["fmi2", "fmi3"])
+def test_a_rotor_files_fmu_on_win64_equals_linux64_bit_for_bit(build, version, linux, windows, tmp_path):
+    """The FMU of rotors/overhung.toml (`rotorbed fmu`): its one binary for
+    any rotor reads the rotor from resources/ on Windows as on Linux, and
+    gives the same outputs to the bit over 1 s at 3000 rpm."""
+    fmu = tmp_path / "overhung.fmu"
+    rotorbed = TARGET / "release" / "rotorbed"
+    subprocess.run([str(rotorbed), "fmu", "--rotor", str(HERE.parents[1] / "rotors" / "overhung.toml"), "--out",
+                    str(fmu), "--fmi", version], check=True, capture_output=True)
+    unzipped = tmp_path / "unzipped"
+    zipfile.ZipFile(fmu).extractall(unzipped)
+    resources = unzipped / "resources"
+    md = read_model_description(str(fmu))
+    outputs = [v.name for v in md.modelVariables if v.causality == "output" and v.type != "Boolean"]
+    arguments = args(fmu, version, contact="wear_ring.contact", outputs=outputs)
+    # FMI 2.0 takes a file URI, FMI 3.0 a path; wine maps Z: to the root.
+    windows_path = "Z:" + str(resources).replace("/", "\\") + "\\"
+    linux_env = {"FMU_RESOURCES": resources.as_uri() if version == "2" else str(resources) + "/"}
+    wine_env = {"FMU_RESOURCES": "file:///" + windows_path.replace("\\", "/") if version == "2" else windows_path}
+    a = run_linux(build, fmu, version, linux, "rotorbed_rotor", arguments, linux_env)
+    b = run_wine(build, fmu, version, windows, "rotorbed_rotor", arguments, wine_env)
+    rows = a.splitlines()
+    assert len(rows) == 11 and len(rows[0].split()) == 1 + len(outputs) + 1
+    assert b == a
+    print(f"overhung FMI {version}: {windows} = {linux}, last row {rows[-1][:60]}...")

@@ -9,7 +9,9 @@
 //!   `binaries/x86_64-windows`), and `target/fmu/rotorbed_drive.fmu` (the
 //!   drive of the drive-train example, FMI 2.0), each with its model
 //!   description, its documentation and reference results
-//!   (`extra/org.fmi-standard.fmi-ls-ref`).
+//!   (`extra/org.fmi-standard.fmi-ls-ref`); and the binaries of the FMU of
+//!   any rotor file, `target/fmu/binaries/<platform>/rotorbed_rotor.so|dll`,
+//!   which `rotorbed fmu --rotor FILE` packages with that rotor.
 //!   Both platforms by default; the same sources give the same bytes.
 //! * `cargo xtask model-description`: rewrites the committed model
 //!   descriptions in `modelDescription/` from the code's tables.
@@ -18,13 +20,14 @@
 //! entry in [`fmus`].
 
 use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{exit, Command};
 
-use rotorbed_fmu::description::{self, escape, real_text, Version};
+use rotorbed_fmu::description::{self, Version};
 use rotorbed_fmu::drive::Drive;
-use rotorbed_fmu::model::{Kind, Model};
+use rotorbed_fmu::model::Model;
+use rotorbed_fmu::package::{self, Reference};
+use rotorbed_fmu::rotor_file::RotorFile;
 use rotorbed_fmu::rotorbed::Rotorbed;
 use rotorbed_fmu::{fmi2, fmi3};
 
@@ -81,6 +84,26 @@ impl Platform {
     }
 }
 
+/// One shared library: its model's identifier, FMI version, staticlib
+/// crate and exported functions.
+struct Binary {
+    identifier: &'static str,
+    version: Version,
+    crate_name: &'static str,
+    exports: &'static [&'static str],
+}
+
+/// The binaries of the FMU of any rotor file (`rotorbed fmu --rotor`
+/// packages them with the rotor's image): `target/fmu/binaries/<platform
+/// folder>/rotorbed_rotor.<so|dll>`.
+fn rotor_binaries() -> [Binary; 2] {
+    let identifier = RotorFile::INFO.identifier;
+    [
+        Binary { identifier, version: Version::Fmi2, crate_name: "rotorbed-rotor-fmi2", exports: &fmi2::EXPORTS },
+        Binary { identifier, version: Version::Fmi3, crate_name: "rotorbed-rotor-fmi3", exports: &fmi3::EXPORTS },
+    ]
+}
+
 /// One FMU to package.
 struct Fmu {
     /// `target/fmu/<file>`.
@@ -95,7 +118,7 @@ struct Fmu {
     identifier: &'static str,
     model_description: fn(Version) -> String,
     documentation: fn(Version) -> String,
-    reference: fn() -> Reference,
+    reference: fn() -> Result<Reference, String>,
 }
 
 fn fmu<M: Model<Definition = ()>>(
@@ -114,7 +137,7 @@ fn fmu<M: Model<Definition = ()>>(
         identifier: M::INFO.identifier,
         model_description: |v| description::xml::<M>(&(), v),
         documentation: |v| description::documentation::<M>(&(), v),
-        reference: reference::<M>,
+        reference: || package::reference::<M>(&()),
     }
 }
 
@@ -137,6 +160,17 @@ fn fmus() -> Vec<Fmu> {
             "drive/modelDescription.xml",
         ),
     ]
+}
+
+impl Fmu {
+    fn binary(&self) -> Binary {
+        Binary {
+            identifier: self.identifier,
+            version: self.version,
+            crate_name: self.crate_name,
+            exports: self.exports,
+        }
+    }
 }
 
 fn committed_path(f: &Fmu) -> PathBuf {
@@ -192,18 +226,24 @@ fn package_all(platforms: &[Platform]) {
             ("documentation/index.html".into(), (f.documentation)(f.version).into_bytes()),
         ];
         for &p in platforms {
-            let binary = link(f, p, &build(f.crate_name, p));
+            let binary = link(&f.binary(), p, &build(f.crate_name, p));
             entries.push((format!("binaries/{}/{}.{}", p.folder(f.version), f.identifier, p.extension()), binary));
         }
-        let r = (f.reference)();
-        let ls = "extra/org.fmi-standard.fmi-ls-ref";
-        entries.push(("documentation/fmi-ls-ref.html".into(), r.documentation.into_bytes()));
-        entries.push((format!("{ls}/fmi-ls-manifest.xml"), r.manifest.into_bytes()));
-        entries.push((format!("{ls}/{}_in.csv", f.identifier), r.input.into_bytes()));
-        entries.push((format!("{ls}/{}_ref.csv", f.identifier), r.output.into_bytes()));
+        entries.extend((f.reference)().unwrap_or_else(|e| fail(&e)).entries(f.identifier));
         let path = out_dir.join(f.file);
-        write_zip(&path, &entries);
+        let bytes = package::zip(&entries).unwrap_or_else(|e| fail(&e));
+        fs::write(&path, bytes).unwrap_or_else(|e| fail(&format!("writing {}: {e}", path.display())));
         println!("wrote {}", path.display());
+    }
+    for b in rotor_binaries() {
+        for &p in platforms {
+            let binary = link(&b, p, &build(b.crate_name, p));
+            let dir = out_dir.join("binaries").join(p.folder(b.version));
+            fs::create_dir_all(&dir).unwrap_or_else(|e| fail(&e.to_string()));
+            let path = dir.join(format!("{}.{}", b.identifier, p.extension()));
+            fs::write(&path, binary).unwrap_or_else(|e| fail(&format!("writing {}: {e}", path.display())));
+            println!("wrote {}", path.display());
+        }
     }
 }
 
@@ -253,8 +293,8 @@ fn output(cmd: &mut Command) -> String {
 /// exactly `f.exports` (nothing else, e.g. no symbol of a dependency), with
 /// no DLL beyond the system's (libgcc and winpthread linked statically) and
 /// no time stamp: the bytes depend on the sources alone.
-fn link(f: &Fmu, p: Platform, (lib, native): &(PathBuf, Vec<String>)) -> Vec<u8> {
-    let dir = target_dir().join("fmu").join("link").join(p.folder(f.version));
+fn link(f: &Binary, p: Platform, (lib, native): &(PathBuf, Vec<String>)) -> Vec<u8> {
+    let dir = target_dir().join("fmu").join("link").join(p.folder(f.version)).join(f.identifier);
     fs::create_dir_all(&dir).unwrap_or_else(|e| fail(&e.to_string()));
     let out = dir.join(format!("{}.{}", f.identifier, p.extension()));
     let mut cmd = Command::new(p.linker());
@@ -282,118 +322,4 @@ fn link(f: &Fmu, p: Platform, (lib, native): &(PathBuf, Vec<String>)) -> Vec<u8>
     cmd.arg(lib).args(native);
     output(&mut cmd);
     fs::read(&out).unwrap_or_else(|e| fail(&format!("reading {}: {e}", out.display())))
-}
-
-fn write_zip(path: &Path, entries: &[(String, Vec<u8>)]) {
-    let file = fs::File::create(path).unwrap_or_else(|e| fail(&format!("creating {}: {e}", path.display())));
-    let mut zip = zip::ZipWriter::new(file);
-    // A fixed time stamp and mode: the archive's bytes are its contents'.
-    let options = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated)
-        .last_modified_time(zip::DateTime::default())
-        .unix_permissions(0o644);
-    for (name, data) in entries {
-        zip.start_file(name.as_str(), options).unwrap_or_else(|e| fail(&format!("zip: {e}")));
-        zip.write_all(data).unwrap_or_else(|e| fail(&format!("zip: {e}")));
-    }
-    zip.finish().unwrap_or_else(|e| fail(&format!("zip: {e}")));
-}
-
-/// Reference results of the FMI layered standard fmi-ls-ref.
-struct Reference {
-    manifest: String,
-    input: String,
-    output: String,
-    documentation: String,
-}
-
-/// The model run on its reference experiment (`ModelInfo::reference`):
-/// built at its start values, the inputs held, stepped from communication
-/// point to communication point of the grid `k·step`; the outputs at every
-/// point, written so that they read back to the same bits.
-fn reference<M: Model<Definition = ()>>() -> Reference {
-    let r = &M::INFO.reference;
-    let vars = M::variables(&());
-    let mut inputs = M::default_inputs();
-    let mut rates = inputs;
-    for v in vars {
-        if let Kind::RealInput { set, .. } = &v.kind {
-            set(&mut rates, 0.0);
-        }
-    }
-    for (name, value) in r.inputs {
-        let v = vars.iter().find(|v| v.name == *name).unwrap_or_else(|| fail(&format!("no input `{name}`")));
-        let Kind::RealInput { set, .. } = &v.kind else { fail(&format!("`{name}` is not a Real input")) };
-        set(&mut inputs, *value);
-    }
-    let mut model = M::new(&(), &M::default_parameters(&())).unwrap_or_else(|e| fail(&e));
-    let outputs: Vec<_> =
-        vars.iter().filter(|v| matches!(v.kind, Kind::RealOutput { .. } | Kind::BooleanOutput { .. })).collect();
-    let header: Vec<&str> = std::iter::once("time").chain(outputs.iter().map(|v| v.name)).collect();
-    let mut out = header.join(",") + "\n";
-    // Communication points on the grid t_k = k·step, each step from one to
-    // the next (as an importer on that grid steps).
-    let n = (r.stop / r.step).round() as usize;
-    let grid = |k: usize| k as f64 * r.step;
-    for k in 0..=n {
-        if k > 0 {
-            let h = grid(k) - grid(k - 1);
-            model.step(h, &inputs, &rates).unwrap_or_else(|e| fail(&format!("reference run: {e:?}")));
-        }
-        let mut row = vec![real_text(grid(k))];
-        for v in &outputs {
-            row.push(match &v.kind {
-                Kind::RealOutput { get, .. } => real_text(get(&model)),
-                Kind::BooleanOutput { get } => (get(&model) as u8).to_string(),
-                _ => unreachable!(),
-            });
-        }
-        out += &(row.join(",") + "\n");
-    }
-    let names: Vec<&str> = std::iter::once("time").chain(r.inputs.iter().map(|(n, _)| *n)).collect();
-    let mut input = names.join(",") + "\n";
-    for t in [0.0, r.stop] {
-        let row: Vec<String> =
-            std::iter::once(real_text(t)).chain(r.inputs.iter().map(|(_, v)| real_text(*v))).collect();
-        input += &(row.join(",") + "\n");
-    }
-    let id = M::INFO.identifier;
-    let manifest = format!(
-        r#"<?xml version="1.0" encoding="UTF-8"?>
-<fmiReferences
-    xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
-    xmlns:fmi-ls="http://fmi-standard.org/fmi-ls-manifest"
-    fmi-ls:fmi-ls-name="org.fmi-standard.fmi-ls-ref"
-    fmi-ls:fmi-ls-version="1.0.0-rc.1"
-    fmi-ls:fmi-ls-description="Layered Standard providing reference stimuli and results for an FMU.">
-    <Experiment name="reference" description="{}" startTime="0.0" stopTime="{}" stepSize="{}">
-        <Stimuli source="{id}_in.csv"/>
-        <References source="{id}_ref.csv"/>
-    </Experiment>
-</fmiReferences>
-"#,
-        escape(r.description),
-        real_text(r.stop),
-        real_text(r.step)
-    );
-    let documentation = format!(
-        r#"<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>{id}: reference results</title></head><body>
-<h1>Reference results (fmi-ls-ref)</h1>
-<p>{}</p>
-<p><code>extra/org.fmi-standard.fmi-ls-ref/{id}_in.csv</code> holds the inputs (constant: any importer, holding or
-interpolating, sets the same values), <code>{id}_ref.csv</code> the outputs at every communication point of
-{} s from 0 to {} s with all parameters at their start values, computed by the model itself when the FMU was built.
-Numbers are written so that they read back to the same doubles: an importer that sets the inputs at each
-communication point t<sub>k</sub> = k&#183;{} s and steps from t<sub>k</sub> to t<sub>k+1</sub> (step size
-t<sub>k+1</sub> &#8722; t<sub>k</sub>, as fmpy does) reproduces them bit for bit; one that adds a constant step
-size to its time differs in the last digits.</p>
-</body></html>
-"#,
-        escape(r.description),
-        real_text(r.step),
-        real_text(r.stop),
-        real_text(r.step)
-    );
-    Reference { manifest, input, output: out, documentation }
 }

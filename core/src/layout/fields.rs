@@ -309,7 +309,7 @@ impl Layout {
                 }
             }
         }
-        if !(self.rub_tolerance > 0.0) {
+        if Requirement::PositiveOrInfinite.check(self.rub_tolerance).is_err() {
             let requirement = "positive (infinity: the compliant casing)";
             return Err(LayoutError {
                 element: ElementKind::Rub,

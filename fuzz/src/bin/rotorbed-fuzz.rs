@@ -48,6 +48,13 @@ struct FmiRun {
     /// The other library's model description.
     #[arg(long)]
     other_model_description: Option<PathBuf>,
+    /// The FMU's resources folder, passed to the instantiations (the FMU
+    /// of a rotor file reads its rotor there).
+    #[arg(long)]
+    resources: Option<PathBuf>,
+    /// The other library's resources folder.
+    #[arg(long)]
+    other_resources: Option<PathBuf>,
     /// Replay the `seed case` lines of this file instead (with the same
     /// --other-library as the run they came from, the same sequences).
     #[arg(long)]
@@ -77,7 +84,7 @@ fn fmi_run<V: Fmi, W: Fmi>(args: &FmiRun, defaults: ((&str, &str), (&str, &str))
     let name = if V::VERSION == 2 { "fmi2" } else { "fmi3" };
     let run = || -> Result<bool, String> {
         let (lib, md) = paths(&args.library, &args.model_description, defaults.0);
-        let mut fmu = V::load(&lib, &md)?;
+        let mut fmu = V::load(&lib, &md, args.resources.as_deref())?;
         println!(
             "{name}: {} of the functions the fuzzer calls exported by {}",
             fmu.common().exported.len(),
@@ -86,7 +93,7 @@ fn fmi_run<V: Fmi, W: Fmi>(args: &FmiRun, defaults: ((&str, &str), (&str, &str))
         let mut pool = fmi::harvest(&fmu)?;
         if let Some(other) = &args.other_library {
             let (olib, omd) = paths(&Some(other.clone()), &args.other_model_description, defaults.1);
-            pool.extend(fmi::harvest(&W::load(&olib, &omd)?)?);
+            pool.extend(fmi::harvest(&W::load(&olib, &omd, args.other_resources.as_deref())?)?);
         }
         println!("{name}: a pool of {} serialized states (of this library and of the other version's)", pool.len());
         fmu.common_mut().pool = pool;

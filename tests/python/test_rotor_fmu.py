@@ -1,0 +1,248 @@
+"""The FMU of a rotor file (`rotorbed fmu --rotor FILE`), for two rotors
+besides the paper's: fmpy validates it, its variables are named from the
+file, simulated in fmpy with a speed input its outputs equal `rotorbed
+simulate --rotor` on the same run, a saved state continues bit for bit, and
+a parameter out of range is refused with its name."""
+
+import csv
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description, simulate_fmu
+from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi3 import FMU3Slave
+from fmpy.validation import validate_fmu
+
+from rotorbed_fmu import ROOT, RPM, TARGET
+
+ROTORBED = TARGET / "release" / "rotorbed"
+ROTORS = ["overhung", "three-bearing"]
+
+
+@pytest.fixture(scope="module")
+def fmus(tmp_path_factory):
+    d = tmp_path_factory.mktemp("rotor-fmus")
+    out = {}
+    for rotor in ROTORS:
+        for fmi in ("2", "3"):
+            path = d / f"{rotor}-fmi{fmi}.fmu"
+            subprocess.run([str(ROTORBED), "fmu", "--rotor", str(ROOT / "rotors" / f"{rotor}.toml"),
+                            "--out", str(path), "--fmi", fmi], check=True, capture_output=True)
+            out[rotor, fmi] = path
+    return out
+
+
+@pytest.mark.parametrize("rotor", ROTORS)
+@pytest.mark.parametrize("fmi", ["2", "3"])
+def test_fmpy_validates_the_fmu_of_a_rotor_file(fmus, rotor, fmi):
+    assert validate_fmu(str(fmus[rotor, fmi])) == []
+
+
+def rotor_file(rotor):
+    import tomllib
+    return tomllib.loads((ROOT / "rotors" / f"{rotor}.toml").read_text())
+
+
+@pytest.mark.parametrize("rotor", ROTORS)
+def test_variables_are_named_from_the_rotor_file(fmus, rotor):
+    md = read_model_description(str(fmus[rotor, "2"]))
+    v = {x.name: x for x in md.modelVariables}
+    f = rotor_file(rotor)
+    for probe in f.get("probe", []):
+        for axis in probe.get("directions", ["x", "y"]):
+            assert v[f"{probe['name']}.{axis}"].causality == "output"
+    for rub in f.get("rub", []):
+        assert v[f"{rub['name']}.normal_force"].unit == "N"
+        assert v[f"{rub['name']}.contact"].type == "Boolean"
+        assert float(v[f"{rub['name']}.clearance"].start) == rub["clearance"]
+    for b in f["bearing"]:
+        if b.get("type", "film") == "film":
+            assert float(v[f"{b['name']}.clearance"].start) == b["clearance"]
+            assert v[f"{b['name']}.clearance"].causality == "parameter"
+        else:
+            assert f"{b['name']}.clearance" not in v
+    for p in f.get("pedestal", []):
+        assert float(v[f"{p['name']}.mass"].start) == p["mass"]
+        assert v[f"{p['name']}.loose"].type == "Boolean"
+    assert md.modelName == f"rotorbed_rotor: {f['rotor']['name']}"
+
+
+def simulate_cli(rotor, tmp_path, rpm, duration, rate):
+    out = tmp_path / f"sim-{rotor}"
+    subprocess.run([str(ROTORBED), "simulate", "--rotor", str(ROOT / "rotors" / f"{rotor}.toml"),
+                    "--speed-rpm", str(rpm), "--duration", str(duration), "--settle", "0",
+                    "--sample-rate", str(rate), "--out", str(out)], check=True, capture_output=True)
+    with open(out / "outputs.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    return rows
+
+
+def column(name):
+    """The CSV column of `simulate --rotor` of an FMU output."""
+    special = {"rotor_angle": "rotor_angle_rad", "drive.torque": "drive_torque_Nm"}
+    if name in special:
+        return special[name]
+    element, field = name.rsplit(".", 1)
+    return f"{element}_{field}" + {"normal_force": "_N", "contact": "", "x": "_m", "y": "_m"}[field]
+
+
+def fmu_run(fmu, fmi, speed, steps, h):
+    """The FMU at its start values but initial_speed, driven at `speed` in
+    `steps` communication steps of exactly `h` seconds: every output after
+    each step."""
+    md = read_model_description(str(fmu))
+    unzipped = extract(str(fmu))
+    cls = FMU2Slave if fmi == "2" else FMU3Slave
+    slave = cls(guid=md.guid if fmi == "2" else md.instantiationToken, unzipDirectory=unzipped,
+                modelIdentifier=md.coSimulation.modelIdentifier, instanceName="rotor")
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    outputs = [v for v in md.modelVariables if v.causality == "output"]
+    real = [v.name for v in outputs if v.type in ("Real", "Float64")]
+    boolean = [v.name for v in outputs if v.type == "Boolean"]
+    slave.instantiate()
+    if fmi == "2":
+        slave.setupExperiment(startTime=0.0)
+        slave.setReal([vr["initial_speed"], vr["speed"]], [speed, speed])
+    else:
+        slave.setFloat64([vr["initial_speed"], vr["speed"]], [speed, speed])
+    slave.enterInitializationMode()
+    slave.exitInitializationMode()
+    rows = []
+    t = 0.0
+    for _ in range(steps):
+        slave.doStep(t, h)
+        t += h
+        get = slave.getReal if fmi == "2" else slave.getFloat64
+        values = dict(zip(real, get([vr[n] for n in real])))
+        values.update(zip(boolean, [float(b) for b in slave.getBoolean([vr[n] for n in boolean])]))
+        rows.append(values)
+    slave.terminate()
+    slave.freeInstance()
+    return rows
+
+
+@pytest.mark.parametrize("rotor", ROTORS)
+@pytest.mark.parametrize("fmi", ["2", "3"])
+def test_the_fmus_outputs_equal_simulate_rotor_on_the_same_run(fmus, rotor, fmi, tmp_path):
+    """0.25 s at 3000 rpm from the static equilibrium at 3000 rpm, in
+    communication steps of 1 ms: every output of the FMU as `rotorbed
+    simulate --rotor` writes it (shortest round-trip decimals: the same
+    doubles), bit for bit; and the same run in fmpy's simulate_fmu with the
+    speed as its input, whose steps are the differences of its time grid
+    (1 ms to within rounding), to 1e-9 of each output's range."""
+    rpm, duration, rate = 3000.0, 0.25, 1000.0
+    rows = simulate_cli(rotor, tmp_path, rpm, duration, rate)
+    speed = rpm * RPM
+    direct = fmu_run(fmus[rotor, fmi], fmi, speed, len(rows), 1.0 / rate)
+    names = list(direct[0])
+    assert len(names) >= 5
+    for name in names:
+        cli = np.array([float(r[column(name)]) for r in rows])
+        fmu = np.array([r[name] for r in direct])
+        assert np.array_equal(cli, fmu), f"{rotor} {name}: worst {np.max(np.abs(cli - fmu))}"
+    signal = np.array([(0.0, speed), (duration, speed)], dtype=[("time", np.float64), ("speed", np.float64)])
+    res = simulate_fmu(str(fmus[rotor, fmi]), stop_time=duration, output_interval=1.0 / rate, input=signal,
+                       start_values={"initial_speed": speed})
+    assert len(res) == len(rows) + 1
+    for name in names:
+        cli = np.array([float(r[column(name)]) for r in rows])
+        fmu = np.asarray(res[name][1:], dtype=float)
+        scale = max(np.max(np.abs(cli)), 1e-30)
+        assert np.max(np.abs(cli - fmu)) <= 1e-9 * scale, f"{rotor} {name}"
+
+
+def slave(fmu, fmi, log):
+    md = read_model_description(str(fmu))
+    cls = FMU2Slave if fmi == "2" else FMU3Slave
+    s = cls(guid=md.guid if fmi == "2" else md.instantiationToken, unzipDirectory=extract(str(fmu)),
+            modelIdentifier=md.coSimulation.modelIdentifier, instanceName="rotor")
+    if fmi == "2":
+        from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE, \
+            fmi2CallbackFreeMemoryTYPE, fmi2StepFinishedTYPE, calloc, free
+
+        def logger(env, instance, status, category, message):
+            log.append(message.decode())
+
+        cb = fmi2CallbackFunctions()
+        cb.logger = fmi2CallbackLoggerTYPE(logger)
+        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        cb.stepFinished = fmi2StepFinishedTYPE()
+        cb.componentEnvironment = None
+        s._keep = cb
+        s.instantiate(callbacks=cb)
+        s.setupExperiment(startTime=0.0)
+    else:
+        s.instantiate(logMessage=lambda env, status, category, message: log.append(message.decode()))
+    return s, {v.name: v.valueReference for v in md.modelVariables}
+
+
+@pytest.mark.parametrize("rotor", ROTORS)
+@pytest.mark.parametrize("fmi", ["2", "3"])
+def test_a_serialized_state_continues_bit_for_bit_in_another_instance(fmus, rotor, fmi):
+    log = []
+    a, vr = slave(fmus[rotor, fmi], fmi, log)
+    b, _ = slave(fmus[rotor, fmi], fmi, log)
+    probe = rotor_file(rotor)["probe"][0]["name"]
+    real = [vr[f"{probe}.x"], vr[f"{probe}.y"], vr["drive.torque"]]
+    set_, get = (a.setReal, a.getReal) if fmi == "2" else (a.setFloat64, a.getFloat64)
+    for s in (a, b):
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+    t = 0.0
+    for _ in range(40):
+        set_([vr["speed"]], [2000 * RPM])
+        a.doStep(t, 1e-3)
+        t += 1e-3
+    bytes_ = a.serializeFMUState(a.getFMUState()) if fmi == "3" else a.serializeFMUstate(a.getFMUstate())
+    rows_a = []
+    for _ in range(40):
+        set_([vr["speed"]], [2500 * RPM])
+        a.doStep(t, 1e-3)
+        t += 1e-3
+        rows_a.append(get(real))
+    if fmi == "2":
+        b.setFMUstate(b.deSerializeFMUstate(bytes_))
+        set_b, get_b = b.setReal, b.getReal
+    else:
+        b.setFMUState(b.deserializeFMUState(bytes_))
+        set_b, get_b = b.setFloat64, b.getFloat64
+    t = 40e-3
+    rows_b = []
+    for _ in range(40):
+        set_b([vr["speed"]], [2500 * RPM])
+        b.doStep(t, 1e-3)
+        t += 1e-3
+        rows_b.append(get_b(real))
+    assert rows_a == rows_b
+    assert all(np.isfinite(rows_a).ravel())
+    for s in (a, b):
+        s.terminate()
+        s.freeInstance()
+
+
+@pytest.mark.parametrize("fmi", ["2", "3"])
+def test_an_element_parameter_out_of_range_is_refused_with_its_name(fmus, fmi):
+    log = []
+    s, vr = slave(fmus["overhung", fmi], fmi, log)
+    (s.setReal if fmi == "2" else s.setFloat64)([vr["bearing_pump.clearance"]], [-6e-5])
+    s.enterInitializationMode()
+    with pytest.raises(Exception):
+        s.exitInitializationMode()
+    assert any("bearing_pump.clearance" in m and "positive" in m for m in log), log
+    s.freeInstance()
+
+
+def test_instantiation_without_the_image_is_refused_with_why(fmus, tmp_path):
+    """An FMU whose resources lost the image: fmi2Instantiate returns NULL
+    and says which file it could not read."""
+    import shutil
+    d = pathlib.Path(extract(str(fmus["overhung", "2"])))
+    (d / "resources" / "model.img").unlink()
+    md = read_model_description(str(fmus["overhung", "2"]))
+    s = FMU2Slave(guid=md.guid, unzipDirectory=str(d), modelIdentifier="rotorbed_rotor", instanceName="x")
+    with pytest.raises(Exception):
+        s.instantiate()
+    shutil.rmtree(d, ignore_errors=True)
