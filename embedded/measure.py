@@ -5,6 +5,20 @@ Cortex-M4F (mps2-an386) and the Cortex-M7 with FPv5-D16 (mps2-an500).
 
     python3 embedded/measure.py          # the table, with every command
     python3 embedded/measure.py --json   # one JSON object (below), nothing else on stdout
+    python3 embedded/measure.py --rotor rotors/overhung.toml   # another rotor
+    python3 embedded/measure.py --image model.img              # a model image
+
+Without --rotor or --image: the core's paper rotor. With --rotor FILE the
+harness writes the rotor's model image at its own sizes (`cargo run
+--release --bin rotorbed -- rotor FILE --image embedded/target/images/<name>.img`,
+from the repository's root) and the firmware is built with
+ROTORBED_IMAGE set to it (embedded/build.rs): with the feature `compact`
+(the paper rotor's list capacities) if the rotor fits them, else, as
+build.rs then asks, with `--no-default-features` (the core's full
+capacities). An image of the paper rotor builds the paper rotor's
+firmware. Another rotor's runs are from its static equilibrium:
+`startup_3000`, `startup_8000` (constant speed) and `startup_ramp_3000`
+(3000 -> 3100 rpm).
 
 Prints every figure of docs/embedded.md with the command that gives it.
 Needs qemu-system-arm and, for the section sizes, arm-none-eabi-size
@@ -21,7 +35,9 @@ memory.x, and the internal step h (s):
     {"m7": {"steady_8000": ..., "rubbing_3000": ..., "ramp": ..., ...},
      "m4f": {...}, "ram_bytes": {"m4f": ..., "m7": ...},
      "flash_bytes": {"m4f": ..., "m7": ...}, "ram_budget_bytes": ...,
-     "stack_bytes": {...}, "simulator_bytes": ..., "time_step_s": ...}
+     "stack_bytes": {...}, "simulator_bytes": ..., "time_step_s": ...,
+     "rotor": name, "sizes": {"H": ..., "N": ..., "NL": ...} (an image's),
+     "capacities": "compact" or "full"}
 """
 import json
 import os
@@ -48,7 +64,43 @@ RUN_KEYS = {"steady8000": "steady_8000", "rubbing3000": "rubbing_3000", "ramp800
             "ramp3000": "startup_ramp_3000"}
 
 
-def measure(say):
+def write_image(rotor, say):
+    """The model image of rotor file `rotor`, written by the harness."""
+    root = os.path.dirname(HERE)
+    name = os.path.splitext(os.path.basename(rotor))[0]
+    out = os.path.join(HERE, "target", "images", name + ".img")
+    os.makedirs(os.path.dirname(out), exist_ok=True)
+    cmd = ["cargo", "run", "--release", "--bin", "rotorbed", "--", "rotor", os.path.abspath(rotor), "--image", out]
+    say("  $ " + " ".join(cmd))
+    p = subprocess.run(cmd, cwd=root, capture_output=True, text=True)
+    if p.returncode != 0:
+        sys.exit(f"writing the model image of {rotor} failed:\n{p.stderr[-2000:]}")
+    return out
+
+
+def build_firmware(build, image, say):
+    """Builds the firmware (`build` the cargo command) for `image` (None: the
+    paper rotor); the capacities it was built with."""
+    env = dict(os.environ)
+    env.pop("ROTORBED_IMAGE", None)
+    if image:
+        env["ROTORBED_IMAGE"] = image
+    p = subprocess.run(build, cwd=HERE, env=env, capture_output=True, text=True)
+    if p.returncode != 0 and image and "--no-default-features" in p.stderr:
+        # build.rs: the rotor needs more than the compact capacities.
+        say("  (the rotor does not fit the compact capacities: with --no-default-features)")
+        say("  $ " + " ".join(["cd", "embedded", "&&", "ROTORBED_IMAGE=" + image]
+                              + [a if '"' not in a else f"'{a}'" for a in build] + ["--no-default-features"]))
+        p = subprocess.run(build + ["--no-default-features"], cwd=HERE, env=env, capture_output=True, text=True)
+        if p.returncode == 0:
+            return "full"
+    if p.returncode != 0:
+        errors = [l for l in p.stderr.splitlines() if "error" in l]
+        sys.exit("building the firmware failed:\n" + "\n".join(errors[-20:]))
+    return "compact"
+
+
+def measure(say, image=None):
     size_tool = shutil.which("arm-none-eabi-size") or shutil.which("llvm-size")
     with open(os.path.join(HERE, "memory.x")) as f:
         ram_budget = int(re.search(r"RAM\s*:.*LENGTH\s*=\s*(\d+)K", f.read()).group(1)) * 1024
@@ -56,8 +108,9 @@ def measure(say):
     for key, name, machine, cpu, profile, tdir, extra in VARIANTS:
         say(f"== {name} on QEMU {machine}")
         build = ["cargo", "build", "--profile", profile, "--target-dir", tdir] + extra
-        say("  $ " + " ".join(["cd", "embedded", "&&"] + [a if '"' not in a else f"'{a}'" for a in build]))
-        subprocess.run(build, cwd=HERE, check=True, stderr=subprocess.DEVNULL, stdout=subprocess.DEVNULL)
+        prefix = ["ROTORBED_IMAGE=" + image] if image else []
+        say("  $ " + " ".join(["cd", "embedded", "&&"] + prefix + [a if '"' not in a else f"'{a}'" for a in build]))
+        result["capacities"] = build_firmware(build, image, say)
         elf = os.path.join(tdir, "thumbv7em-none-eabihf", profile, "rotorbed-embedded")
         sec = {}
         if size_tool:
@@ -100,6 +153,9 @@ def measure(say):
                 result["time_step_s"] = struct.unpack("<d", int(l[1], 16).to_bytes(8, "little"))[0]
             if l[0] == "run":
                 steps = int(l[3])
+            if l[0] == "rotor":
+                result["rotor"] = l[1]
+                result["sizes"] = {"H": int(l[2]), "N": int(l[3]), "NL": int(l[4])}
             if l[0] == "stackphase":
                 say(f"  stack {l[1]}: building {l[2]} B, first step {l[3]} B, other steps {l[4]} B")
         for l in lines:
@@ -114,10 +170,21 @@ def measure(say):
 
 
 def main():
-    if "--json" in sys.argv[1:]:
-        print(json.dumps(measure(lambda _: None), indent=1))
-    else:
-        measure(print)
+    args = sys.argv[1:]
+    quiet = "--json" in args
+    say = (lambda _: None) if quiet else print
+    image = None
+    for flag in ("--rotor", "--image"):
+        if flag in args:
+            i = args.index(flag)
+            if i + 1 >= len(args):
+                sys.exit(f"{flag} needs a file")
+            image = args[i + 1] if flag == "--image" else write_image(args[i + 1], say)
+    image = os.path.abspath(image) if image else None
+    result = measure(say, image)
+    result.setdefault("rotor", "paper")
+    if quiet:
+        print(json.dumps(result, indent=1))
 
 
 if __name__ == "__main__":

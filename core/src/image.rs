@@ -210,32 +210,63 @@ impl<'a> Image<'a> {
         if H != self.pairs {
             return Err(ImageError::Size { image: self.pairs, model: H });
         }
+        let mut k = 0;
+        let discs = self.shaft_numbers(&mut |v| {
+            // The format's order: M_h, K_h, G_h (column-major, as nalgebra
+            // stores them), the weight, the Rayleigh ω, I_p.
+            let (hh, m) = (H * H, k / (H * H));
+            match m {
+                0 => model.mass.as_mut_slice()[k] = v,
+                1 => model.stiffness.as_mut_slice()[k - hh] = v,
+                2 => model.gyroscopic.as_mut_slice()[k - 2 * hh] = v,
+                _ => match k - 3 * hh {
+                    i if i < H => model.weight_per_g[i] = v,
+                    i if i < H + 2 => model.rayleigh_omega[i - H] = v,
+                    _ => model.polar_inertia = v,
+                },
+            }
+            k += 1;
+        })?;
+        model.disc1 = [discs[0], discs[1]];
+        model.disc2 = [discs[2], discs[3]];
+        Ok(())
+    }
+
+    /// Every number of the shaft, in the format's order (`M_h`, `K_h`,
+    /// `G_h` column-major, the weight per g, the two Rayleigh ω, `I_p`),
+    /// given to `out` after the checks of [`Image::shaft_into`]; the four
+    /// disc indices. For a size known only at run time (a build script
+    /// that writes the shaft as source).
+    pub fn shaft_numbers(&self, out: &mut dyn FnMut(f64)) -> Result<[usize; 4], ImageError> {
+        let h = self.pairs;
         let mut r = Reader { bytes: self.shaft, at: 0, part: "shaft" };
-        for m in [&mut model.mass, &mut model.stiffness, &mut model.gyroscopic] {
-            for v in m.iter_mut() {
-                *v = r.finite()?;
-            }
+        for _ in 0..3 * h * h + h + 3 {
+            r.finite()?;
         }
-        for v in model.weight_per_g.iter_mut() {
-            *v = r.finite()?;
-        }
-        model.rayleigh_omega = [r.finite()?, r.finite()?];
-        model.polar_inertia = r.finite()?;
-        let mut disc = || -> Result<usize, ImageError> {
+        let mut discs = [0; 4];
+        for d in discs.iter_mut() {
             let i = r.u32()? as usize;
-            if i.is_multiple_of(2) && i < 2 * H + 2 * self.layout.pedestals.len() {
-                Ok(i)
-            } else {
-                Err(ImageError::Invalid("shaft"))
+            if !(i.is_multiple_of(2) && i < 2 * h + 2 * self.layout.pedestals.len()) {
+                return Err(ImageError::Invalid("shaft"));
             }
+            *d = i;
+        }
+        // Entry (i, j) of matrix m (0 M_h, 1 K_h), column-major.
+        let entry = |m: usize, i: usize, j: usize| {
+            let at = 8 * (m * h * h + j * h + i);
+            let mut b = [0; 8];
+            b.copy_from_slice(&self.shaft[at..at + 8]);
+            f64::from_le_bytes(b)
         };
-        model.disc1 = [disc()?, disc()?];
-        model.disc2 = [disc()?, disc()?];
-        let symmetric = |m: &nalgebra::SMatrix<f64, H, H>| (0..H).all(|i| (0..i).all(|j| m[(i, j)] == m[(j, i)]));
-        if !(symmetric(&model.mass) && symmetric(&model.stiffness)) {
+        let symmetric = |m: usize| (0..h).all(|i| (0..i).all(|j| entry(m, i, j) == entry(m, j, i)));
+        if !(symmetric(0) && symmetric(1)) {
             return Err(ImageError::Invalid("shaft"));
         }
-        Ok(())
+        let mut r = Reader { bytes: self.shaft, at: 0, part: "shaft" };
+        for _ in 0..3 * h * h + h + 3 {
+            out(r.f64()?);
+        }
+        Ok(discs)
     }
 }
 

@@ -3,18 +3,26 @@
 //! The rotorbed core on a Cortex-M, under QEMU (`mps2-an386`, Cortex-M4F;
 //! or `mps2-an500`, Cortex-M7 with the double-precision FPU), printing over
 //! semihosting what the host test (`tests/embedded_qemu.rs`) compares bit
-//! for bit with the host core:
+//! for bit with the host core. The rotor is the core's paper rotor, or the
+//! model image named by `ROTORBED_IMAGE` at build time (build.rs writes it
+//! as the module `rotor`).
 //!
 //! ```text
 //! rotorbed-embedded 1                       format version
+//! rotor <name> <H> <N> <NL>                 an image's rotor and its simulator's sizes
 //! cpuid <hex>                               SCB CPUID of the core that ran
 //! h <f64 bits>                              the interval of every step (= the internal step)
 //! run <name> <initial speed bits> <steps>   a simulator built at rest at that speed
 //! start <name> <hex bytes>                  ... continued from this State::to_bytes()
-//! o <name> <k> <speed bits> <14 outputs>    outputs after k steps (k = 0: as built), the
-//!                                           step's target speed, every output as f64 bits
-//!                                           in the order of Outputs::NAMES (rub.contact 0.0/1.0)
-//! state <name> <hex bytes>                  State::to_bytes() at the end of the run
+//! o <name> <k> <speed bits> <outputs>       outputs after k steps (k = 0: as built), the
+//!                                           step's target speed, every output as f64 bits:
+//!                                           the paper rotor's the 14 of Outputs::NAMES in
+//!                                           their order (rub.contact 0.0/1.0); an image's
+//!                                           each probe's x and y, each rub's normal force,
+//!                                           each rub's contact (0.0/1.0), the rotor angle,
+//!                                           the drive torque (Simulator::readings)
+//! state <name> <hex bytes>                  State::to_bytes() at the end of the run (an image's:
+//!                                           every number of the state, see `state_bytes`)
 //! ticks <name> <new> <first step> <rest>    SysTick ticks: building the simulator (in place,
 //!                                           Simulator::rebuild), the first step (builds the
 //!                                           step operator), the other steps
@@ -45,7 +53,42 @@ use cortex_m_semihosting::hio;
 use rotorbed_core::params::RPM;
 use rotorbed_core::simulator::BuildError;
 use rotorbed_core::stepper::NewmarkError;
-use rotorbed_core::{Outputs, Parameters, Simulator, State, StepError};
+use rotorbed_core::{Parameters, State, StepError};
+
+/// The rotor: its name, sizes, simulator type `Sim`, parameters and
+/// `new_in` (written by build.rs).
+#[allow(unused_imports)]
+mod rotor {
+    include!(concat!(env!("OUT_DIR"), "/rotor.rs"));
+}
+use rotor::Sim;
+
+/// The bytes of a state as printed and compared: the paper rotor's
+/// `State::to_bytes()`.
+#[cfg(not(rotorbed_image))]
+const STATE_BYTES: usize = State::BYTES;
+#[cfg(not(rotorbed_image))]
+fn state_bytes(s: &State) -> [u8; STATE_BYTES] {
+    s.to_bytes()
+}
+
+/// An image's (the byte form is the paper rotor's only): every number of
+/// the state as little-endian f64 — displacements, velocities,
+/// accelerations, then the rotor angle, speed, time, multiplier, contact
+/// force and drive torque.
+#[cfg(rotorbed_image)]
+const STATE_BYTES: usize = 8 * (3 * rotor::N + 6);
+#[cfg(rotorbed_image)]
+fn state_bytes(s: &State<{ rotor::N }>) -> [u8; STATE_BYTES] {
+    let k = &s.kinematics;
+    let scalars = [s.rotor_angle, s.speed, s.time, s.multiplier, s.contact_force, s.drive_torque];
+    let numbers = k.displacement.iter().chain(k.velocity.iter()).chain(k.acceleration.iter()).chain(scalars.iter());
+    let mut out = [0; STATE_BYTES];
+    for (chunk, v) in out.chunks_exact_mut(8).zip(numbers) {
+        chunk.copy_from_slice(&v.to_le_bytes());
+    }
+    out
+}
 
 /// Internal steps of each run.
 const STEPS: u32 = 200;
@@ -58,14 +101,28 @@ struct Run {
     name: &'static str,
     initial_rpm: f64,
     final_rpm: f64,
-    start: Option<&'static [u8; State::BYTES]>,
+    start: Option<&'static [u8; STATE_BYTES]>,
 }
 
 /// The settled motion at 3000 rpm (disc 2 rubbing all round) and at
 /// 8000 rpm (clear of the casing), computed by build.rs.
-static SETTLED_3000: [u8; State::BYTES] = *include_bytes!(concat!(env!("OUT_DIR"), "/settled3000.bin"));
-static SETTLED_8000: [u8; State::BYTES] = *include_bytes!(concat!(env!("OUT_DIR"), "/settled8000.bin"));
+#[cfg(not(rotorbed_image))]
+static SETTLED_3000: [u8; STATE_BYTES] = *include_bytes!(concat!(env!("OUT_DIR"), "/settled3000.bin"));
+#[cfg(not(rotorbed_image))]
+static SETTLED_8000: [u8; STATE_BYTES] = *include_bytes!(concat!(env!("OUT_DIR"), "/settled8000.bin"));
 
+/// An image's rotor: from its static equilibrium (no settled states: the
+/// host settles only the paper rotor), at constant speed at 3000 and
+/// 8000 rpm and in a run-up 3000 → 3100 rpm, the paper rotor's start-up
+/// runs of the same names.
+#[cfg(rotorbed_image)]
+const RUNS: [Run; 3] = [
+    Run { name: "const3000", initial_rpm: 3000.0, final_rpm: 3000.0, start: None },
+    Run { name: "const8000", initial_rpm: 8000.0, final_rpm: 8000.0, start: None },
+    Run { name: "ramp3000", initial_rpm: 3000.0, final_rpm: 3100.0, start: None },
+];
+
+#[cfg(not(rotorbed_image))]
 const RUNS: [Run; 7] = [
     // From the static equilibrium: the start-up, into the rub.
     Run { name: "const3000", initial_rpm: 3000.0, final_rpm: 3000.0, start: None },
@@ -177,11 +234,28 @@ fn fail(args: fmt::Arguments) -> ! {
     loop {}
 }
 
-fn outputs_line(line: &mut Line, name: &str, k: u32, speed: f64, o: &Outputs) {
+fn outputs_line(line: &mut Line, name: &str, k: u32, speed: f64, sim: &Sim) {
     line.word("o").word(name).num(k as u64).bits(speed);
     // All 14 outputs in the order of `Outputs::NAMES` (rub.contact as 0.0/1.0).
-    for v in o.values() {
+    #[cfg(not(rotorbed_image))]
+    for v in sim.outputs().values() {
         line.bits(v);
+    }
+    // Any layout's readings, then the rotor angle and the drive torque.
+    #[cfg(rotorbed_image)]
+    {
+        let r = sim.readings();
+        for p in &r.probes {
+            line.bits(p[0]).bits(p[1]);
+        }
+        for &f in &r.rub_force {
+            line.bits(f);
+        }
+        for &c in &r.rub_contact {
+            line.bits(if c { 1.0 } else { 0.0 });
+        }
+        let o = sim.outputs();
+        line.bits(o.rotor_angle).bits(o.drive_torque);
     }
     line.send();
 }
@@ -296,16 +370,17 @@ fn step_error(e: &StepError) -> (&'static str, u64) {
 }
 
 fn params(run: &Run) -> Parameters {
-    Parameters { initial_speed: run.initial_rpm * RPM, ..Parameters::default() }
+    Parameters { initial_speed: run.initial_rpm * RPM, ..rotor::parameters() }
 }
 
 /// The simulator of `run`, rebuilt in place (no simulator moves through
 /// the stack), at its start.
-fn build(sim: &mut Simulator, run: &Run) {
-    if let Err(e) = sim.rebuild(params(run)) {
+fn build(sim: &mut Sim, run: &Run) {
+    if let Err(e) = rotor::rebuild(sim, params(run)) {
         let (what, bits) = build_error(&e);
         fail(format_args!("{} Simulator::rebuild: {what} {bits:#018x}", run.name));
     }
+    #[cfg(not(rotorbed_image))]
     if let Some(bytes) = run.start {
         match State::from_bytes(bytes) {
             Ok(state) => sim.set_state(state),
@@ -322,7 +397,7 @@ fn hex_line(line: &mut Line, tag: &str, name: &str, bytes: &[u8]) {
     line.send();
 }
 
-fn step(sim: &mut Simulator, run: &Run, k: u32, h: f64) {
+fn step(sim: &mut Sim, run: &Run, k: u32, h: f64) {
     if let Err(e) = sim.step(h, run.speed(k)) {
         let (what, bits) = step_error(&e);
         fail(format_args!("{} step {}: {what} {bits:#018x}", run.name, k));
@@ -331,18 +406,18 @@ fn step(sim: &mut Simulator, run: &Run, k: u32, h: f64) {
 
 /// Steps `run`, printing the outputs after every step; the final state.
 #[inline(never)]
-fn printed_pass(sim: &mut Simulator, run: &Run, h: f64, line: &mut Line) -> [u8; State::BYTES] {
+fn printed_pass(sim: &mut Sim, run: &Run, h: f64, line: &mut Line) -> [u8; STATE_BYTES] {
     build(sim, run);
     line.word("run").word(run.name).bits(run.initial_rpm * RPM).num(STEPS as u64).send();
     if let Some(bytes) = run.start {
         hex_line(line, "start", run.name, bytes);
     }
-    outputs_line(line, run.name, 0, run.initial_rpm * RPM, &sim.outputs());
+    outputs_line(line, run.name, 0, run.initial_rpm * RPM, sim);
     for k in 1..=STEPS {
         step(sim, run, k, h);
-        outputs_line(line, run.name, k, run.speed(k), &sim.outputs());
+        outputs_line(line, run.name, k, run.speed(k), sim);
     }
-    let state = sim.state().to_bytes();
+    let state = state_bytes(&sim.state());
     hex_line(line, "state", run.name, &state);
     state
 }
@@ -350,7 +425,7 @@ fn printed_pass(sim: &mut Simulator, run: &Run, h: f64, line: &mut Line) -> [u8;
 /// Steps `run` again, printing nothing, and times `Simulator::rebuild`, the
 /// first step and the other steps.
 #[inline(never)]
-fn timed_pass(sim: &mut Simulator, run: &Run, h: f64, printed: &[u8; State::BYTES], line: &mut Line) {
+fn timed_pass(sim: &mut Sim, run: &Run, h: f64, printed: &[u8; STATE_BYTES], line: &mut Line) {
     let t0 = ticks();
     build(sim, run);
     let t1 = ticks();
@@ -360,7 +435,7 @@ fn timed_pass(sim: &mut Simulator, run: &Run, h: f64, printed: &[u8; State::BYTE
         step(sim, run, k, h);
     }
     let t3 = ticks();
-    if &sim.state().to_bytes() != printed {
+    if &state_bytes(&sim.state()) != printed {
         fail(format_args!("{}: the timed pass ended in another state than the printed one", run.name));
     }
     line.word("ticks").word(run.name).num(t1 - t0).num(t2 - t1).num(t3 - t2).send();
@@ -370,7 +445,7 @@ fn timed_pass(sim: &mut Simulator, run: &Run, h: f64, printed: &[u8; State::BYTE
 /// top of the stack: this function's frame, which holds the simulator,
 /// included).
 #[inline(never)]
-fn stack_pass(sim: &mut Simulator, run: &Run, h: f64, line: &mut Line) {
+fn stack_pass(sim: &mut Sim, run: &Run, h: f64, line: &mut Line) {
     repaint();
     build(sim, run);
     let s_new = stack_use().0;
@@ -391,9 +466,12 @@ fn main() -> ! {
     let cpuid = cp.CPUID.base.read();
     start_systick(cp.SYST);
 
-    let h = Parameters::default().solver.time_step;
+    let h = rotor::parameters().solver.time_step;
     let mut line = Line::new();
     line.word("rotorbed-embedded 1").send();
+    // (Only an image's: the paper rotor's firmware prints what it always has.)
+    #[cfg(rotorbed_image)]
+    line.word("rotor").word(rotor::NAME).num(rotor::H as u64).num(rotor::N as u64).num(rotor::NL as u64).send();
     line.word("cpuid").word("");
     line.hex(cpuid as u64, 8);
     line.send();
@@ -404,11 +482,11 @@ fn main() -> ! {
     // The one simulator of the program, built in place and rebuilt in place
     // for every run.
     let mut slot = None;
-    let sim = match Simulator::new_in(&mut slot, params(&RUNS[0])) {
+    let sim = match rotor::new_in(&mut slot, params(&RUNS[0])) {
         Ok(sim) => sim,
         Err(e) => {
             let (what, bits) = build_error(&e);
-            fail(format_args!("Simulator::new_in: {what} {bits:#018x}"))
+            fail(format_args!("building the simulator in place: {what} {bits:#018x}"))
         }
     };
     for run in RUNS.iter() {
@@ -418,7 +496,7 @@ fn main() -> ! {
     // The start-up paint is intact up to here: the peak of the whole program.
     let (used, available) = stack_use();
     line.word("stack").num(used as u64).num(available as u64).send();
-    line.word("size simulator").num(core::mem::size_of::<Simulator>() as u64).send();
+    line.word("size simulator").num(core::mem::size_of::<Sim>() as u64).send();
     if used >= available {
         fail(format_args!("stack overflow: the paint is gone down to the end of .bss ({available} bytes of stack)"));
     }

@@ -16,8 +16,8 @@
 //! The lists are `heapless` vectors of fixed capacity ([`MAX_BEARINGS`] …):
 //! a simulator's size is known at compile time, in flash and RAM alike. A
 //! rotor needing more is refused when its layout is made. The feature
-//! `compact` sizes them to the paper rotor's needs (two bearings, one
-//! pedestal, one rub, one group of unbalances, five probes): what a
+//! `compact` sizes them to the paper rotor's needs ([`Capacities::COMPACT`]: two
+//! bearings, one pedestal, one rub, one group of unbalances, five probes): what a
 //! microcontroller's RAM holds for that rotor (the firmware builds with it).
 
 use heapless::Vec;
@@ -26,22 +26,87 @@ use crate::forces::looseness::Looseness;
 use crate::forces::oil_film::ShortBearing;
 use crate::forces::rub::Rub;
 
+/// The capacity of each list of a [`Layout`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Capacities {
+    /// Bearings.
+    pub bearings: usize,
+    /// Pedestals.
+    pub pedestals: usize,
+    /// Rub points.
+    pub rubs: usize,
+    /// Groups of unbalances.
+    pub unbalances: usize,
+    /// Nodes of one group of unbalances.
+    pub unbalance_nodes: usize,
+    /// Rows of all linear bearings' coefficient tables together.
+    pub coefficients: usize,
+    /// Probes.
+    pub probes: usize,
+    /// Nodes one probe averages.
+    pub probe_nodes: usize,
+}
+
+impl Capacities {
+    /// Without the feature `compact`.
+    pub const FULL: Self = Self {
+        bearings: 4,
+        pedestals: 4,
+        rubs: 2,
+        unbalances: 4,
+        unbalance_nodes: 8,
+        coefficients: 8,
+        probes: 8,
+        probe_nodes: 4,
+    };
+    /// With the feature `compact`: the paper rotor's needs.
+    pub const COMPACT: Self = Self {
+        bearings: 2,
+        pedestals: 1,
+        rubs: 1,
+        unbalances: 1,
+        unbalance_nodes: 4,
+        coefficients: 1,
+        probes: 5,
+        probe_nodes: 2,
+    };
+    /// This build's.
+    pub const BUILT: Self = if cfg!(feature = "compact") { Self::COMPACT } else { Self::FULL };
+}
+
+/// A list of a layout longer than a build's capacity for it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Overflow {
+    /// The list, in words ("bearings", "nodes of a probe" ...).
+    pub list: &'static str,
+    /// Its length in the layout.
+    pub length: usize,
+    /// The capacity it exceeds.
+    pub capacity: usize,
+}
+
+impl core::fmt::Display for Overflow {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "{} {} where there is room for {}", self.length, self.list, self.capacity)
+    }
+}
+
 /// Bearings a rotor may have.
-pub const MAX_BEARINGS: usize = if cfg!(feature = "compact") { 2 } else { 4 };
+pub const MAX_BEARINGS: usize = Capacities::BUILT.bearings;
 /// Pedestals a rotor may have.
-pub const MAX_PEDESTALS: usize = if cfg!(feature = "compact") { 1 } else { 4 };
+pub const MAX_PEDESTALS: usize = Capacities::BUILT.pedestals;
 /// Rub points a rotor may have.
-pub const MAX_RUBS: usize = if cfg!(feature = "compact") { 1 } else { 2 };
+pub const MAX_RUBS: usize = Capacities::BUILT.rubs;
 /// Groups of unbalances (nodes that share a magnitude and phase).
-pub const MAX_UNBALANCES: usize = if cfg!(feature = "compact") { 1 } else { 4 };
+pub const MAX_UNBALANCES: usize = Capacities::BUILT.unbalances;
 /// Nodes of one group of unbalances.
-pub const MAX_UNBALANCE_NODES: usize = if cfg!(feature = "compact") { 4 } else { 8 };
+pub const MAX_UNBALANCE_NODES: usize = Capacities::BUILT.unbalance_nodes;
 /// Rows of all linear bearings' coefficient tables together.
-pub const MAX_COEFFICIENTS: usize = if cfg!(feature = "compact") { 1 } else { 8 };
+pub const MAX_COEFFICIENTS: usize = Capacities::BUILT.coefficients;
 /// Probes a rotor may have.
-pub const MAX_PROBES: usize = if cfg!(feature = "compact") { 5 } else { 8 };
+pub const MAX_PROBES: usize = Capacities::BUILT.probes;
 /// Nodes one probe averages.
-pub const MAX_PROBE_NODES: usize = if cfg!(feature = "compact") { 2 } else { 4 };
+pub const MAX_PROBE_NODES: usize = Capacities::BUILT.probe_nodes;
 /// Shaft pairs a nonlinear force may act on.
 pub const MAX_NONLINEAR_PAIRS: usize = MAX_BEARINGS + MAX_RUBS;
 
@@ -177,6 +242,30 @@ pub struct Layout {
 }
 
 impl Layout {
+    /// Whether every list fits the capacities `c` (another build's, such
+    /// as [`Capacities::COMPACT`]): the first that does not, if any.
+    pub fn fits(&self, c: &Capacities) -> Result<(), Overflow> {
+        let nodes = |lists: &mut dyn Iterator<Item = usize>| lists.max().unwrap_or(0);
+        let lists = [
+            ("bearings", self.bearings.len(), c.bearings),
+            ("pedestals", self.pedestals.len(), c.pedestals),
+            ("rubs", self.rubs.len(), c.rubs),
+            ("unbalance groups", self.unbalances.len(), c.unbalances),
+            (
+                "nodes of an unbalance group",
+                nodes(&mut self.unbalances.iter().map(|u| u.coordinates.len())),
+                c.unbalance_nodes,
+            ),
+            ("rows of linear coefficients", self.coefficients.len(), c.coefficients),
+            ("probes", self.probes.len(), c.probes),
+            ("nodes of a probe", nodes(&mut self.probes.iter().map(|p| p.coordinates.len())), c.probe_nodes),
+        ];
+        match lists.into_iter().find(|&(_, length, capacity)| length > capacity) {
+            Some((list, length, capacity)) => Err(Overflow { list, length, capacity }),
+            None => Ok(()),
+        }
+    }
+
     /// No rotor: storage for one.
     pub const EMPTY: Self = Self {
         nonlinear_pairs: 0,

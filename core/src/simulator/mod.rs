@@ -138,6 +138,38 @@ impl<const N: usize, const H: usize, const NL: usize> Simulator<N, H, NL> {
         Ok(sim)
     }
 
+    /// [`Simulator::with_layout`] in place, into `slot` (left `None` on
+    /// error), as [`Simulator::new_in`] builds the paper rotor's: nothing
+    /// the size of a simulator passes through the stack.
+    pub fn with_layout_in<'s>(
+        slot: &'s mut Option<Self>,
+        params: Parameters,
+        model: &'static RotorModel<H>,
+        layout: Layout,
+    ) -> Result<&'s mut Self, BuildError> {
+        let sim = slot.insert(Self::shell(model));
+        if let Err(e) = sim.rebuild_with_layout(params, layout) {
+            *slot = None;
+            return Err(e);
+        }
+        Ok(slot.as_mut().expect("just built"))
+    }
+
+    /// Rebuilds this simulator in place for `params` and `layout` (the
+    /// same model), as [`Simulator::with_layout`] would build it; on error
+    /// it is left as it was. For a caller that has the layout at hand (a
+    /// firmware that builds it from code), which spares the copy of the
+    /// present one that [`Simulator::rebuild`] makes.
+    pub fn rebuild_with_layout(&mut self, params: Parameters, layout: Layout) -> Result<(), BuildError> {
+        layout.validate()?;
+        if !layout.indices_fit(H) {
+            return Err(BuildError::Layout);
+        }
+        self.rebuild_with(params, layout)?;
+        self.paper = false;
+        Ok(())
+    }
+
     /// Storage for a simulator of `model`, all zeros: what
     /// [`Simulator::rebuild`] fills in place.
     const fn shell(model: &'static RotorModel<H>) -> Self {
