@@ -15,7 +15,10 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use rotorbed_core::{Outputs, Parameters, Simulator, State};
+use rotorbed::core_model::{image, ImageSizes};
+use rotorbed::rotor::Rotor;
+use rotorbed_core::image::Image;
+use rotorbed_core::{Outputs, Parameters, RotorModel, Simulator, State};
 
 struct Variant {
     name: &'static str,
@@ -67,10 +70,15 @@ fn have_target() -> bool {
         .unwrap_or(false)
 }
 
-/// Builds the firmware of `v` (its profile); its ELF.
-fn build(v: &Variant) -> PathBuf {
+/// Builds the firmware of `v` (its profile) for the model image `image`
+/// (`None`: the paper rotor); its ELF.
+fn build(v: &Variant, image: Option<&Path>) -> PathBuf {
     let dir = embedded_dir();
     let mut cmd = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+    match image {
+        Some(path) => cmd.env("ROTORBED_IMAGE", path),
+        None => cmd.env_remove("ROTORBED_IMAGE"),
+    };
     // From embedded/ so that its .cargo/config.toml (target, link script) applies.
     cmd.current_dir(&dir).args(["build", "--profile", v.profile, "--target-dir", v.target_dir]);
     if !v.rustflags.is_empty() {
@@ -201,7 +209,7 @@ fn firmware_on_qemu_matches_host_bit_for_bit() {
         return;
     }
     for v in &VARIANTS {
-        let elf = build(v);
+        let elf = build(v, None);
         let text = run_qemu(v, &elf);
         let n = compare(v, &text);
         for line in
@@ -210,5 +218,114 @@ fn firmware_on_qemu_matches_host_bit_for_bit() {
             eprintln!("{}: {line}", v.name);
         }
         eprintln!("{}: {n} values bit-identical with the host", v.name);
+    }
+}
+
+/// The overhung rotor's sizes at its own reduction: shaft pairs H, no
+/// pedestal, three nonlinear pairs (two journals, the impeller).
+const OVERHUNG: (usize, usize, usize) = (18, 9, 6);
+type OverhungSimulator = Simulator<{ OVERHUNG.0 }, { OVERHUNG.1 }, { OVERHUNG.2 }>;
+
+/// What the firmware of an image prints after each step: each probe's x
+/// and y, each rub's force and contact, the rotor angle, the drive torque.
+fn readings_bits(s: &OverhungSimulator) -> Vec<String> {
+    let r = s.readings();
+    let o = s.outputs();
+    let mut v: Vec<f64> = r.probes.iter().flatten().copied().collect();
+    v.extend(r.rub_force.iter());
+    v.extend(r.rub_contact.iter().map(|&c| if c { 1.0 } else { 0.0 }));
+    v.extend([o.rotor_angle, o.drive_torque]);
+    v.iter().map(|x| format!("{:016x}", x.to_bits())).collect()
+}
+
+/// The state's numbers as the firmware of an image prints them.
+fn state_hex(s: &OverhungSimulator) -> String {
+    let st = s.state();
+    let k = &st.kinematics;
+    let scalars = [st.rotor_angle, st.speed, st.time, st.multiplier, st.contact_force, st.drive_torque];
+    k.displacement
+        .iter()
+        .chain(k.velocity.iter())
+        .chain(k.acceleration.iter())
+        .chain(scalars.iter())
+        .flat_map(|v| v.to_le_bytes())
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// The firmware built from a model image (rotors/overhung.toml at its own
+/// sizes, `ROTORBED_IMAGE`) gives the host's numbers bit for bit: every
+/// reading after every step of its three runs and the final states, on
+/// both cores.
+#[test]
+fn firmware_of_a_model_image_matches_host_bit_for_bit() {
+    let required = std::env::var("ROTORBED_REQUIRE_QEMU").is_ok_and(|v| v == "1");
+    if !(have("qemu-system-arm", "--version") && have_target()) {
+        assert!(
+            !required,
+            "ROTORBED_REQUIRE_QEMU=1 but qemu-system-arm or the thumbv7em-none-eabihf target is missing"
+        );
+        eprintln!("SKIPPED firmware_of_a_model_image_matches_host_bit_for_bit: no qemu-system-arm or target");
+        return;
+    }
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let rotor = Rotor::from_file(&root.join("rotors/overhung.toml")).expect("the overhung rotor");
+    let bytes = image(&rotor, &Parameters::default(), ImageSizes::Exact).expect("its image");
+    let path = embedded_dir().join("target").join("overhung-test.img");
+    std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+    std::fs::write(&path, &bytes).unwrap();
+    let decoded = Image::decode(&bytes).expect("decodes");
+    let (n, h, nl) = OVERHUNG;
+    let p = decoded.layout.nonlinear_pairs as usize;
+    assert_eq!((2 * (decoded.pairs + decoded.layout.pedestals.len()), decoded.pairs, 2 * p), (n, h, nl));
+    let mut shaft = Box::new(RotorModel::<{ OVERHUNG.1 }> {
+        mass: nalgebra::SMatrix::zeros(),
+        stiffness: nalgebra::SMatrix::zeros(),
+        gyroscopic: nalgebra::SMatrix::zeros(),
+        weight_per_g: nalgebra::SVector::zeros(),
+        rayleigh_omega: [0.0; 2],
+        polar_inertia: 0.0,
+        disc1: [0; 2],
+        disc2: [0; 2],
+    });
+    decoded.shaft_into(&mut shaft).expect("the shaft");
+    let shaft: &'static RotorModel<{ OVERHUNG.1 }> = Box::leak(shaft);
+    for v in &VARIANTS {
+        let text = run_qemu(v, &build(v, Some(&path)));
+        let (mut sim, mut runs, mut compared, mut h) = (None::<(String, OverhungSimulator, u32)>, 0, 0, 0.0);
+        for line in text.lines() {
+            let w: Vec<&str> = line.split_whitespace().collect();
+            match w.first().copied() {
+                Some("rotor") => assert_eq!(w[1..], ["overhung", "9", "18", "6"], "{}: {line}", v.name),
+                Some("h") => h = f64::from_bits(bits(w[1])),
+                Some("run") => {
+                    let params = Parameters { initial_speed: f64::from_bits(bits(w[2])), ..decoded.parameters };
+                    let s = Simulator::with_layout(params, shaft, decoded.layout.clone()).expect("host simulator");
+                    sim = Some((w[1].to_string(), s, 0));
+                    runs += 1;
+                }
+                Some("o") => {
+                    let (name, s, k) = sim.as_mut().expect("outputs before a run line");
+                    let kk: u32 = w[2].parse().unwrap();
+                    if kk > 0 {
+                        assert_eq!(kk, *k + 1, "{name}: steps out of order");
+                        s.step(h, f64::from_bits(bits(w[3]))).expect("host step");
+                    }
+                    *k = kk;
+                    let host = readings_bits(s);
+                    assert_eq!(w[4..], host[..], "{}: run {name}, step {kk}", v.name);
+                    compared += host.len();
+                }
+                Some("state") => {
+                    let (name, s, _) = sim.as_ref().expect("state before a run line");
+                    assert_eq!(w[2], state_hex(s), "{}: run {name}: final state differs", v.name);
+                    compared += 1;
+                }
+                Some("error") | Some("panic") => panic!("{}: firmware reported: {line}", v.name),
+                _ => {}
+            }
+        }
+        assert_eq!(runs, 3, "{}: expected 3 runs", v.name);
+        eprintln!("{}: overhung rotor, {compared} values bit-identical with the host", v.name);
     }
 }
