@@ -16,11 +16,21 @@
 //!   faults, the core's reduced model against the full-order one (100 shaft
 //!   DOF), both with the simulator's own step.
 //!
-//! Each `step/…` iteration is one internal step (`solver.time_step`), so
-//! real time is `time_step / time`.
+//! * `rotor/<name>/{exact,padded}`: one internal step at 3000 rpm of each
+//!   rotor file in `rotors/`, with its faults, settled 0.1 s first: in a
+//!   simulator of the rotor's own sizes (what the firmware compiles) and in
+//!   the general one padded to 32 shaft pairs (what `simulate --rotor` and
+//!   the FMU of a rotor file run).
+//!
+//! Each `step/…` and `rotor/…` iteration is one internal step
+//! (`solver.time_step`), so real time is `time_step / time`.
+
+use std::path::Path;
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use rotorbed::core_model::{core_model, exact_core_model};
 use rotorbed::full::{self, FullSimulator};
+use rotorbed::rotor::Rotor;
 use rotorbed_core::params::RPM;
 use rotorbed_core::{cases, Parameters, Reference, Simulator};
 
@@ -106,5 +116,33 @@ fn bench_models(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_step, bench_run_up, bench_models);
+/// One rotor file's step: its own sizes `H` pairs, `P` nonlinear pairs, `Q`
+/// pedestals (`N = 2(H + Q)`, `NL = 2(P + Q)`), and padded.
+fn rotor_file<const N: usize, const H: usize, const NL: usize>(c: &mut Criterion, name: &str, (p, q): (usize, usize)) {
+    let rotor = Rotor::from_file(&Path::new(env!("CARGO_MANIFEST_DIR")).join("rotors").join(format!("{name}.toml")))
+        .expect("the rotor file reads");
+    let mut run = Parameters::default();
+    run.initial_speed = 3000.0 * RPM;
+    let h = run.solver.time_step;
+    let mut group = c.benchmark_group(format!("rotor/{name}"));
+    let exact = exact_core_model::<H>(&rotor, &run, (p, q)).expect("the rotor's sizes");
+    let mut sim = Box::new(Simulator::<N, H, NL>::with_layout(exact.params, exact.rotor, exact.layout).unwrap());
+    sim.step(0.1, 3000.0 * RPM).unwrap();
+    group.bench_function("exact", |b| b.iter(|| sim.step(black_box(h), 3000.0 * RPM).unwrap()));
+    let padded = core_model(&rotor, &run).expect("the rotor fits the general simulator");
+    let mut sim = padded.simulator().unwrap();
+    sim.step(0.1, 3000.0 * RPM).unwrap();
+    group.bench_function("padded", |b| b.iter(|| sim.step(black_box(h), 3000.0 * RPM).unwrap()));
+    group.finish();
+}
+
+fn bench_rotors(c: &mut Criterion) {
+    rotor_file::<26, 12, 8>(c, "paper", (3, 1));
+    rotor_file::<18, 9, 6>(c, "overhung", (3, 0));
+    rotor_file::<20, 9, 8>(c, "three-bearing", (3, 1));
+    rotor_file::<22, 9, 10>(c, "loose-left", (3, 2));
+    rotor_file::<16, 8, 4>(c, "ross-example", (2, 0));
+}
+
+criterion_group!(benches, bench_step, bench_run_up, bench_models, bench_rotors);
 criterion_main!(benches);

@@ -294,14 +294,14 @@ fn output(cmd: &mut Command) -> String {
 /// no DLL beyond the system's (libgcc and winpthread linked statically) and
 /// no time stamp: the bytes depend on the sources alone.
 fn link(f: &Binary, p: Platform, (lib, native): &(PathBuf, Vec<String>)) -> Vec<u8> {
-    let dir = target_dir().join("fmu").join("link").join(p.folder(f.version)).join(f.identifier);
+    let dir = target_dir().join("fmu").join("link").join(p.folder(f.version));
     fs::create_dir_all(&dir).unwrap_or_else(|e| fail(&e.to_string()));
     let out = dir.join(format!("{}.{}", f.identifier, p.extension()));
     let mut cmd = Command::new(p.linker());
     cmd.arg("-shared").arg("-o").arg(&out);
     match p {
         Platform::Linux => {
-            let map = dir.join("exports.map");
+            let map = dir.join(format!("{}.map", f.identifier));
             let globals: String = f.exports.iter().map(|e| format!("{e}; ")).collect();
             fs::write(&map, format!("{{ global: {globals}local: *; }};\n")).unwrap_or_else(|e| fail(&e.to_string()));
             cmd.arg(format!("-Wl,--version-script={}", map.display()))
@@ -309,7 +309,7 @@ fn link(f: &Binary, p: Platform, (lib, native): &(PathBuf, Vec<String>)) -> Vec<
                 .arg("-Wl,--no-undefined");
         }
         Platform::Windows => {
-            let def = dir.join("exports.def");
+            let def = dir.join(format!("{}.def", f.identifier));
             let names: String = f.exports.iter().map(|e| format!("    {e}\n")).collect();
             fs::write(&def, format!("EXPORTS\n{names}")).unwrap_or_else(|e| fail(&e.to_string()));
             cmd.arg(&def).args(["-static", "-static-libgcc", "-Wl,--no-insert-timestamp"]);
