@@ -236,13 +236,28 @@ def test_an_element_parameter_out_of_range_is_refused_with_its_name(fmus, fmi):
 
 
 def test_instantiation_without_the_image_is_refused_with_why(fmus, tmp_path):
-    """An FMU whose resources lost the image: fmi2Instantiate returns NULL
-    and says which file it could not read."""
+    """An FMU whose resources lost the image, or hold a broken one:
+    fmi2Instantiate returns NULL and logs which file and why."""
     import shutil
-    d = pathlib.Path(extract(str(fmus["overhung", "2"])))
-    (d / "resources" / "model.img").unlink()
+    from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE, \
+        fmi2CallbackFreeMemoryTYPE, fmi2StepFinishedTYPE, calloc, free
     md = read_model_description(str(fmus["overhung", "2"]))
-    s = FMU2Slave(guid=md.guid, unzipDirectory=str(d), modelIdentifier="rotorbed_rotor", instanceName="x")
-    with pytest.raises(Exception):
-        s.instantiate()
-    shutil.rmtree(d, ignore_errors=True)
+    for damage, expected in [("missing", "model.img"), ("cut", "ends inside")]:
+        d = pathlib.Path(extract(str(fmus["overhung", "2"])))
+        image = d / "resources" / "model.img"
+        if damage == "missing":
+            image.unlink()
+        else:
+            image.write_bytes(image.read_bytes()[:1000])
+        log = []
+        cb = fmi2CallbackFunctions()
+        cb.logger = fmi2CallbackLoggerTYPE(lambda env, instance, status, category, message: log.append(message.decode()))
+        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        cb.stepFinished = fmi2StepFinishedTYPE()
+        cb.componentEnvironment = None
+        s = FMU2Slave(guid=md.guid, unzipDirectory=str(d), modelIdentifier="rotorbed_rotor", instanceName="x")
+        with pytest.raises(Exception):
+            s.instantiate(callbacks=cb)
+        assert any(expected in m for m in log), (damage, log)
+        shutil.rmtree(d, ignore_errors=True)

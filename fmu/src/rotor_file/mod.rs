@@ -183,7 +183,8 @@ impl Definition {
             });
         }
         let mut element_names = Vec::new();
-        let layout = &image.layout;
+        let layout = image.layout.clone();
+        let layout = &layout;
         for kind in [ElementKind::Bearing, ElementKind::Pedestal, ElementKind::Rub, ElementKind::Unbalance] {
             for i in 0..layout.count(kind) {
                 let element = names.of(Named::Element(kind), i);
@@ -227,9 +228,9 @@ impl Definition {
                 v.name
             ));
         }
-        let start = RotorParameters { run: image.parameters, layout: image.layout.clone() };
+        let start = RotorParameters { run: image.parameters, layout: image.layout };
         let name = names.rotor.to_string();
-        Ok(Self { name, shaft: Box::leak(shaft), start, variables, element_names, image: bytes.clone() })
+        Ok(Self { name, shaft: Box::leak(shaft), start, variables, element_names, image: bytes })
     }
 
     /// The FMI name of element parameter `field` of the `index`th element
