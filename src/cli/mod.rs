@@ -13,6 +13,7 @@ pub mod fmu;
 pub mod modes;
 pub mod report;
 pub mod rotor;
+pub mod rotor_file;
 pub mod runup;
 pub mod simulate;
 pub mod sweep;

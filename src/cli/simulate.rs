@@ -392,137 +392,27 @@ pub fn faults_label(p: &Parameters) -> &'static str {
     }
 }
 
-/// The record of a rotor file's run: every probe's x and y, every rub's
-/// normal force and contact, the rotor angle and the drive torque at each
-/// sample.
-struct RotorRecord {
-    time: Vec<f64>,
-    probes: Vec<[Vec<f64>; 2]>,
-    rub_force: Vec<Vec<f64>>,
-    rub_contact: Vec<Vec<bool>>,
-    angle: Vec<f64>,
-    torque: Vec<f64>,
-}
-
-/// `sim` settled `settle` s at `speed` rpm, then `samples` samples at
-/// `rate` Hz of every probe, rub, the rotor angle and the drive torque.
-fn record_rotor<const N: usize, const H: usize, const NL: usize>(
-    sim: &mut rotorbed_core::Simulator<N, H, NL>,
-    speed: f64,
-    settle: f64,
-    samples: usize,
-    rate: f64,
-) -> Result<RotorRecord, CliError> {
-    let dt = 1.0 / rate;
-    let at = |e: rotorbed_core::StepError| format!("at {speed} rpm: {e}");
-    let settle_samples = (settle * rate).round() as usize;
-    for _ in 0..settle_samples {
-        sim.step(dt, speed * RPM).map_err(at)?;
-    }
-    let n = sim.readings();
-    let mut rec = RotorRecord {
-        time: Vec::with_capacity(samples),
-        probes: vec![[Vec::with_capacity(samples), Vec::with_capacity(samples)]; n.probes.len()],
-        rub_force: vec![Vec::with_capacity(samples); n.rub_force.len()],
-        rub_contact: vec![Vec::with_capacity(samples); n.rub_force.len()],
-        angle: Vec::with_capacity(samples),
-        torque: Vec::with_capacity(samples),
-    };
-    let t0 = settle_samples as f64 * dt;
-    for k in 1..=samples {
-        sim.step(dt, speed * RPM).map_err(at)?;
-        let r = sim.readings();
-        rec.time.push(t0 + k as f64 * dt);
-        for (c, p) in rec.probes.iter_mut().zip(&r.probes) {
-            c[0].push(p[0]);
-            c[1].push(p[1]);
-        }
-        for (c, f) in rec.rub_force.iter_mut().zip(&r.rub_force) {
-            c.push(*f);
-        }
-        for (c, f) in rec.rub_contact.iter_mut().zip(&r.rub_contact) {
-            c.push(*f);
-        }
-        let o = sim.outputs();
-        rec.angle.push(o.rotor_angle);
-        rec.torque.push(o.drive_torque);
-    }
-    Ok(rec)
-}
-
 /// `rotorbed simulate --rotor FILE`.
 fn run_rotor(args: &Args, path: &Path, samples: usize) -> Result<(), CliError> {
-    use crate::core_model::core_model;
-    use crate::rotor::Rotor;
-    if args.run.model != ModelKind::Reduced {
-        return Err(
-            "--rotor runs the rotor's reduced model; its full-order simulator is not part of this command".into()
-        );
-    }
-    let mut rotor = Rotor::from_file(path).map_err(|e| e.to_string())?;
-    if let Some(f) = args.run.faults {
-        let (loose, rub) = match f {
-            Faults::None => (false, false),
-            Faults::Looseness => (true, false),
-            Faults::Rub => (false, true),
-            Faults::Both => (true, true),
-        };
-        rotor.rubs.iter_mut().for_each(|r| r.enabled &= rub);
-        rotor.pedestals.iter_mut().filter_map(|p| p.looseness.as_mut()).for_each(|l| l.enabled &= loose);
-    }
-    let mut params = super::rotor_run_parameters(args.run.params.as_deref())?;
-    params.initial_speed = args.speed_rpm * RPM;
-    let model = core_model(&rotor, &params)?;
-    let (probes, rubs) = (model.probes.clone(), model.rubs.clone());
+    use super::rotor_file::{self, Schedule};
+    let run = rotor_file::load(&args.run, path)?;
     let (speed, settle, rate) = (args.speed_rpm, args.settle, args.sample_rate);
     let started = std::time::Instant::now();
-    // A rotor of the paper rotor's sizes runs in the core's own reduced
-    // simulator, unpadded (the paper's file: bit for bit `simulate`).
-    let exact =
-        crate::core_model::exact_core_model::<{ rotorbed_core::reduced::N_PAIRS }>(&rotor, &params, (3, 1)).ok();
-    let rec = with_big_stack(move || -> Result<RotorRecord, CliError> {
-        match exact {
-            Some(m) => {
-                let mut sim = rotorbed_core::Simulator::<
-                    { rotorbed_core::reduced::N_DOF },
-                    _,
-                    { rotorbed_core::reduced::N_NONLINEAR },
-                >::with_layout(m.params, m.rotor, m.layout)
-                .map_err(|e| e.to_string())?;
-                record_rotor(&mut sim, speed, settle, samples, rate)
-            }
-            None => record_rotor(&mut *model.simulator()?, speed, settle, samples, rate),
-        }
+    let (run, rec) = with_big_stack(move || -> Result<_, CliError> {
+        let mut sim = run.simulator(speed)?;
+        let settle = (settle * rate).round() as usize;
+        let dt = 1.0 / rate;
+        let schedule =
+            Schedule { dt, settle, settle_rpm: speed, samples, t0: settle as f64 * dt, speed_rpm: |_| speed };
+        let rec = rotor_file::record(&mut sim, &schedule)?;
+        Ok((run, rec))
     })?;
     let wall = started.elapsed().as_secs_f64();
+    let (probes, rubs) = (&run.probes, &run.rubs);
 
     let csv = args.out.join("outputs.csv");
-    {
-        let io = |e: std::io::Error| format!("cannot write {}: {e}", csv.display());
-        let mut out = std::io::BufWriter::new(std::fs::File::create(&csv).map_err(io)?);
-        let mut header = vec!["time_s".to_string(), "speed_rpm".to_string()];
-        for p in &probes {
-            header.extend([format!("{p}_x_m"), format!("{p}_y_m")]);
-        }
-        for r in &rubs {
-            header.extend([format!("{r}_normal_force_N"), format!("{r}_contact")]);
-        }
-        header.extend(["rotor_angle_rad".to_string(), "drive_torque_Nm".to_string()]);
-        writeln!(out, "{}", header.join(",")).map_err(io)?;
-        for k in 0..rec.time.len() {
-            let mut row = format!("{:.6},{}", rec.time[k], args.speed_rpm);
-            for c in &rec.probes {
-                row.push_str(&format!(",{:e},{:e}", c[0][k], c[1][k]));
-            }
-            for (f, c) in rec.rub_force.iter().zip(&rec.rub_contact) {
-                row.push_str(&format!(",{:e},{}", f[k], c[k] as u8));
-            }
-            row.push_str(&format!(",{:e},{:e}", rec.angle[k], rec.torque[k]));
-            writeln!(out, "{row}").map_err(io)?;
-        }
-        out.flush().map_err(io)?;
-    }
-    let label = format!("{} rpm, rotor {}", args.speed_rpm, rotor.name);
+    rotor_file::write_csv(&csv, &run, &rec)?;
+    let label = format!("{} rpm, rotor {}", args.speed_rpm, run.name);
     say!("{label}: settled {} s, recorded {} s at {} Hz in {wall:.1} s of wall time", args.settle, args.duration, rate);
     say!("wrote {}", csv.display());
     let trace = Trace { time: &rec.time, angle: &rec.angle, speed_rpm: args.speed_rpm, sample_rate_hz: rate };
