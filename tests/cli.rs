@@ -537,48 +537,15 @@ fn validate_passes_for_every_rotor_file() {
 }
 
 /// `simulate --rotor rotors/paper.toml` is `simulate` of the built-in
-/// paper rotor: every shared column the same to the last digit printed
-/// (the shortest text that reads back as the same double).
+/// paper rotor: every column the same to the last digit printed (the
+/// shortest text that reads back as the same double).
 #[test]
 fn simulate_of_the_paper_rotor_file_is_the_built_in_run() {
     let (a, b) = (scratch("sim-paper-file"), scratch("sim-paper-built-in"));
-    let common = ["--speed-rpm", "3000", "--duration", "0.5", "--settle", "0.5", "--out"];
-    let mut with_file = common.to_vec();
-    with_file.push(a.to_str().unwrap());
-    with_file.extend(["--rotor", "rotors/paper.toml"]);
-    let mut built_in = common.to_vec();
-    built_in.push(b.to_str().unwrap());
-    for args in [with_file, built_in] {
-        let mut full = vec!["simulate"];
-        full.extend(args);
-        let out = rotorbed(&full);
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    }
-    let read = |dir: &Path| {
-        let text = std::fs::read_to_string(dir.join("outputs.csv")).unwrap();
-        let mut lines = text.lines();
-        let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
-        let rows: Vec<Vec<String>> = lines.map(|l| l.split(',').map(String::from).collect()).collect();
-        (header, rows)
-    };
-    let ((ha, ra), (hb, rb)) = (read(&a), read(&b));
-    let pairs = [
-        ("disc1_x_m", "disk1_x_m"),
-        ("disc2_y_m", "disk2_y_m"),
-        ("journal_left_x_m", "journal_left_x_m"),
-        ("journal_right_y_m", "journal_right_y_m"),
-        ("pedestal_y_m", "pedestal_y_m"),
-        ("rub_normal_force_N", "rub_normal_force_N"),
-        ("rotor_angle_rad", "rotor_angle_rad"),
-        ("drive_torque_Nm", "drive_torque_Nm"),
-    ];
-    assert_eq!(ra.len(), rb.len());
-    for (x, y) in pairs {
-        let (i, j) = (ha.iter().position(|h| h == x).unwrap(), hb.iter().position(|h| h == y).unwrap());
-        for (p, q) in ra.iter().zip(&rb) {
-            assert_eq!(p[i], q[j], "{x} against {y}");
-        }
-    }
+    let args = ["--speed-rpm", "3000", "--duration", "0.5", "--settle", "0.5"];
+    run_paper_both_ways("simulate", &args, &a, &b);
+    // Every output of the built-in run.
+    assert_eq!(assert_same_columns(&a, &b, "outputs.csv"), 16);
 }
 
 /// `rotorbed fmu` without the prebuilt binaries says where they come from;
@@ -604,4 +571,196 @@ fn fmu_errors_name_what_is_missing() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("Cargo.toml") && err.lines().count() == 1, "{err}");
+}
+
+/// Runs the command `line` (words apart) with `--out dir`; it must succeed.
+fn succeeds_into(dir: &Path, line: &str) -> Output {
+    let mut args: Vec<&str> = line.split_whitespace().collect();
+    args.extend(["--out", dir.to_str().unwrap()]);
+    let out = rotorbed(&args);
+    assert!(out.status.success(), "{line}: {}", String::from_utf8_lossy(&out.stderr));
+    out
+}
+
+/// A CSV file as its header and rows of text.
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    (header, lines.map(|l| l.split(',').map(String::from).collect()).collect())
+}
+
+/// Runs `command` twice, once with `--rotor rotors/paper.toml` into `a`
+/// and once built in into `b`.
+fn run_paper_both_ways(command: &str, args: &[&str], a: &Path, b: &Path) {
+    for (dir, file) in [(a, true), (b, false)] {
+        let mut all = vec![command];
+        all.extend(args);
+        all.extend(["--out", dir.to_str().unwrap()]);
+        if file {
+            all.extend(["--rotor", "rotors/paper.toml"]);
+        }
+        let out = rotorbed(&all);
+        assert!(out.status.success(), "{all:?}: {}", String::from_utf8_lossy(&out.stderr));
+    }
+}
+
+/// Every column of `file` in `a` named by the paper file's probe `disc2`
+/// (and the names the built-in run shares) equals the built-in run's
+/// `disk2` (…) column in `b`, text for text (the shortest text that reads
+/// back as the same double); returns how many columns were compared.
+fn assert_same_columns(a: &Path, b: &Path, file: &str) -> usize {
+    let ((ha, ra), (hb, rb)) = (read_csv(&a.join(file)), read_csv(&b.join(file)));
+    assert_eq!(ra.len(), rb.len(), "{file}: rows");
+    assert!(!ra.is_empty(), "{file} is empty");
+    let mut compared = 0;
+    for (j, name) in hb.iter().enumerate() {
+        let wanted = name.replacen("disk", "disc", 1);
+        let i = ha.iter().position(|h| *h == wanted).unwrap_or_else(|| panic!("{file}: no {wanted} in {ha:?}"));
+        for (p, q) in ra.iter().zip(&rb) {
+            assert_eq!(p[i], q[j], "{file}: {wanted} against {name}");
+        }
+        compared += 1;
+    }
+    compared
+}
+
+/// `sweep --rotor rotors/paper.toml` is `sweep` of the built-in paper
+/// rotor: the peaks, the bifurcation samples and the components of disc 2
+/// and the right journal the same to the last digit, faults on.
+#[test]
+fn sweep_of_the_paper_rotor_file_is_the_built_in_sweep() {
+    let (a, b) = (scratch("sweep-paper-file"), scratch("sweep-paper-built-in"));
+    let args = ["--from-rpm", "2000", "--to-rpm", "4000", "--step-rpm", "2000", "--settle", "0.2", "--record", "0.3"];
+    run_paper_both_ways("sweep", &args, &a, &b);
+    assert_eq!(assert_same_columns(&a, &b, "peaks.csv"), 19);
+    assert_eq!(assert_same_columns(&a, &b, "bifurcation.csv"), 3);
+    // components.csv: one row a speed and signal; the file's rows of disc 2
+    // and the right journal are the built-in run's rows.
+    let ((_, ra), (hb, rb)) = (read_csv(&a.join("components.csv")), read_csv(&b.join("components.csv")));
+    assert!(hb.len() > 10 && rb.len() == 2 * 4 && ra.len() == 2 * 10, "{} {}", rb.len(), ra.len());
+    for q in &rb {
+        let signal = q[1].replacen("disk", "disc", 1);
+        let p = ra.iter().find(|p| p[0] == q[0] && p[1] == signal).unwrap_or_else(|| panic!("no {signal} at {}", q[0]));
+        assert_eq!(p[2..], q[2..], "{signal} at {} rpm", q[0]);
+    }
+    let (_, revs) = read_csv(&a.join("bifurcation.csv"));
+    assert!(revs.len() >= 2 * 8, "{} once-per-revolution samples", revs.len());
+    for probe in ["disc1", "disc2", "journal_left", "journal_right", "pedestal"] {
+        assert_png(&a.join(format!("{probe}_bifurcation.png")));
+    }
+}
+
+/// `runup --rotor rotors/paper.toml` is `runup` of the built-in paper
+/// rotor: every sample and every order track of disc 2 and the right
+/// journal the same to the last digit.
+#[test]
+fn runup_of_the_paper_rotor_file_is_the_built_in_runup() {
+    let (a, b) = (scratch("runup-paper-file"), scratch("runup-paper-built-in"));
+    let args = ["--from-rpm", "600", "--to-rpm", "1800", "--duration", "0.6", "--track-revolutions", "4"];
+    run_paper_both_ways("runup", &args, &a, &b);
+    // Every output, faults on.
+    assert_eq!(assert_same_columns(&a, &b, "runup.csv"), 16);
+    assert_eq!(read_csv(&a.join("runup.csv")).1.len(), 1920);
+    assert_eq!(assert_same_columns(&a, &b, "tracks.csv"), 2 + 4 * 3);
+}
+
+/// `sweep` and `runup` of `rotors/overhung.toml`: the CSV columns named
+/// from its probes and its rub, the pictures of every probe.
+#[test]
+fn sweep_and_runup_run_a_rotor_file() {
+    let probes = ["impeller", "bearing_drive", "bearing_pump"];
+    let dir = scratch("sweep-overhung");
+    let line =
+        "sweep --rotor rotors/overhung.toml --from-rpm 1500 --to-rpm 3000 --step-rpm 1500 --settle 0.3 --record 0.3";
+    let out = succeeds_into(&dir, line);
+    let (header, rows) = read_csv(&dir.join("peaks.csv"));
+    let mut expected = vec!["speed_rpm".to_string()];
+    for p in probes {
+        for axis in ["x", "y"] {
+            expected.extend(["half_x", "1x", "2x"].map(|o| format!("{p}_{axis}_{o}_m")));
+        }
+        expected.extend(["period_count", "revolutions", "period"].map(|c| format!("{p}_{c}")));
+    }
+    expected.extend(["wear_ring_contact_fraction".into(), "wear_ring_peak_normal_force_N".into()]);
+    assert_eq!(header, expected);
+    assert_eq!(rows.iter().map(|r| r[0].as_str()).collect::<Vec<_>>(), ["1500", "3000"]);
+    let one_x = header.iter().position(|h| h == "impeller_y_1x_m").unwrap();
+    for r in &rows {
+        let v: Vec<f64> = r.iter().map(|v| v.parse().unwrap()).collect();
+        assert!(v.iter().all(|v| v.is_finite()), "{r:?}");
+        // The unbalance drives 1X.
+        assert!(v[one_x] > 1e-8, "{r:?}");
+        assert!((0.0..=1.0).contains(&v[v.len() - 2]), "{r:?}");
+    }
+    let (bif, _) = read_csv(&dir.join("bifurcation.csv"));
+    assert_eq!(bif.len(), 1 + 2 * probes.len());
+    for p in probes {
+        for name in ["x_waterfall", "y_waterfall", "peaks", "bifurcation"] {
+            assert_png(&dir.join(format!("{p}_{name}.png")));
+        }
+    }
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("frequency bands at bearing_pump y (vertical)"), "{stdout}");
+
+    let dir = scratch("runup-overhung");
+    succeeds_into(
+        &dir,
+        "runup --rotor rotors/overhung.toml --from-rpm 1000 --to-rpm 3000 --duration 0.5 --track-revolutions 4",
+    );
+    let (header, rows) = read_csv(&dir.join("runup.csv"));
+    let mut expected = vec!["time_s".to_string(), "speed_rpm".to_string()];
+    for p in probes {
+        expected.extend([format!("{p}_x_m"), format!("{p}_y_m")]);
+    }
+    expected.extend(
+        ["wear_ring_normal_force_N", "wear_ring_contact", "rotor_angle_rad", "drive_torque_Nm"].map(String::from),
+    );
+    assert_eq!(header, expected);
+    assert_eq!(rows.len(), 1600);
+    let speed = |k: usize| rows[k][1].parse::<f64>().unwrap();
+    assert!((speed(799) - 2000.0).abs() < 1e-6 && (speed(1599) - 3000.0).abs() < 1e-6);
+    assert!(rows.iter().flatten().all(|v| v.parse::<f64>().unwrap().is_finite()));
+    let (tracks, track_rows) = read_csv(&dir.join("tracks.csv"));
+    assert_eq!(tracks.len(), 2 + 2 * 3 * probes.len());
+    assert!(tracks.contains(&"bearing_drive_y_1x_m".to_string()), "{tracks:?}");
+    assert!(!track_rows.is_empty());
+    for p in probes {
+        for name in ["x_waterfall", "y_waterfall", "tracks"] {
+            assert_png(&dir.join(format!("{p}_{name}.png")));
+        }
+    }
+    let (bands, _) = read_csv(&dir.join("bands.csv"));
+    assert_eq!(bands[0], "signal");
+}
+
+/// With `--rotor`, an option that belongs to the built-in paper rotor is
+/// refused in one line (exit code 2), not ignored.
+#[test]
+fn sweep_and_runup_refuse_paper_options_with_a_rotor_file() {
+    let dir = scratch("rotor-refused");
+    let out = dir.to_str().unwrap();
+    let sweep = ["sweep", "--rotor", "rotors/overhung.toml", "--from-rpm", "1000", "--to-rpm", "2000", "--out", out];
+    let runup = ["runup", "--rotor", "rotors/overhung.toml", "--to-rpm", "2000", "--duration", "1", "--out", out];
+    for command in [&sweep[..], &runup[..]] {
+        for (extra, needle) in [
+            (&["--model", "full"][..], "--rotor runs the rotor's reduced model"),
+            (&["--bands-at", "disk2-y"][..], "--bands-at names a signal of the built-in paper rotor"),
+        ] {
+            let args = cat(command, extra);
+            refused(&args, needle, true);
+            assert_eq!(rotorbed(&args).status.code(), Some(2));
+        }
+    }
+    let params = dir.join("p.toml");
+    std::fs::write(&params, "bearing.clearance = 2e-4\n").unwrap();
+    refused(
+        &cat(&sweep, &["--params", params.to_str().unwrap()]),
+        "`bearing.clearance` describes the paper's rotor",
+        true,
+    );
+    let not_a_rotor = ["runup", "--rotor", "Cargo.toml", "--to-rpm", "2000", "--duration", "1", "--out", out];
+    refused(&not_a_rotor, "Cargo.toml", true);
+    // Refused before any work.
+    assert!(!dir.join("peaks.csv").exists() && !dir.join("runup.csv").exists());
 }

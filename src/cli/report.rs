@@ -89,30 +89,51 @@ pub fn order_chart(path: &std::path::Path, title: &str, rows: &[(f64, [f64; 3], 
     )
 }
 
-/// Prints the band table of `signal` from `detections` (one row a speed,
-/// the signals in the order of [`BandSignal::ALL`]).
-pub fn print_bands(signal: BandSignal, threshold: f64, grid: &str, detections: &[[Detection; 4]]) {
-    let column: Vec<Detection> = detections.iter().map(|d| d[signal.position()].clone()).collect();
-    say!("\nfrequency bands at {} (components above {} % of 1X; {grid}):", signal.label(), 100.0 * threshold);
-    say!("{}", bands::table(&bands::bands(&column)).trim_end());
+/// The measured signals of `places` (file stem, name for people): each
+/// place's x then y, as (`{stem}_x`, `{name} x (horizontal)`), … — the
+/// order of the detections [`write_bands`] and [`print_bands`] read.
+pub fn signals_of(places: &[(String, String)]) -> Vec<(String, String)> {
+    places
+        .iter()
+        .flat_map(|(stem, name)| {
+            [("x", "x (horizontal)"), ("y", "y (vertical)")]
+                .map(|(axis, label)| (format!("{stem}_{axis}"), format!("{name} {label}")))
+        })
+        .collect()
 }
 
-/// `bands.csv` (the bands of each of the four signals) and
-/// `components.csv` (per speed and signal, each component's peak amplitude,
-/// 0 where absent, and `f_n1`), from `detections` (one row a speed, the
-/// signals in the order of [`BandSignal::ALL`]).
-pub fn write_bands(dir: &std::path::Path, detections: &[[Detection; 4]]) -> Result<(), CliError> {
+/// The places of the paper rotor's signals, [`LOCATIONS`].
+pub fn paper_places() -> Vec<(String, String)> {
+    LOCATIONS.iter().map(|l| (l.stem.to_string(), l.name.to_string())).collect()
+}
+
+/// Prints the band table of the signal `label` from its detections, one a
+/// speed.
+pub fn print_bands(label: &str, threshold: f64, grid: &str, column: &[Detection]) {
+    say!("\nfrequency bands at {label} (components above {} % of 1X; {grid}):", 100.0 * threshold);
+    say!("{}", bands::table(&bands::bands(column)).trim_end());
+}
+
+/// Signal `s` of each row of `detections`.
+pub fn column(detections: &[Vec<Detection>], s: usize) -> Vec<Detection> {
+    detections.iter().map(|d| d[s].clone()).collect()
+}
+
+/// `bands.csv` (the bands of each signal) and `components.csv` (per speed
+/// and signal, each component's peak amplitude, 0 where absent, and
+/// `f_n1`), from `detections` (one row a speed, the signals in the order
+/// of `names`).
+pub fn write_bands(dir: &std::path::Path, names: &[String], detections: &[Vec<Detection>]) -> Result<(), CliError> {
     let path = dir.join("bands.csv");
     let io = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
     let mut out = std::io::BufWriter::new(std::fs::File::create(&path).map_err(io)?);
     writeln!(out, "signal,from_rpm,to_rpm,speeds,components,fn1_min_hz,fn1_max_hz").map_err(io)?;
-    for signal in BandSignal::ALL {
-        let column: Vec<Detection> = detections.iter().map(|d| d[signal.position()].clone()).collect();
-        for b in bands::bands(&column) {
+    for (s, name) in names.iter().enumerate() {
+        for b in bands::bands(&column(detections, s)) {
             let (lo, hi) =
                 b.natural_hz.map_or((String::new(), String::new()), |(lo, hi)| (lo.to_string(), hi.to_string()));
-            let names: Vec<String> = b.components.iter().map(|c| c.to_string()).collect();
-            writeln!(out, "{},{},{},{},{},{lo},{hi}", signal.name(), b.from_rpm, b.to_rpm, b.speeds, names.join(" "))
+            let components: Vec<String> = b.components.iter().map(|c| c.to_string()).collect();
+            writeln!(out, "{name},{},{},{},{},{lo},{hi}", b.from_rpm, b.to_rpm, b.speeds, components.join(" "))
                 .map_err(io)?;
         }
     }
@@ -125,17 +146,17 @@ pub fn write_bands(dir: &std::path::Path, detections: &[[Detection; 4]]) -> Resu
         .into_iter()
         .chain([bands::Component::Natural, bands::Component::Difference, bands::Component::Sum])
         .collect();
-    let names: Vec<String> = all.iter().map(|c| format!("{c}_m")).collect();
-    writeln!(out, "speed_rpm,signal,fn1_hz,{}", names.join(",")).map_err(io)?;
+    let headers: Vec<String> = all.iter().map(|c| format!("{c}_m")).collect();
+    writeln!(out, "speed_rpm,signal,fn1_hz,{}", headers.join(",")).map_err(io)?;
     for row in detections {
-        for (signal, d) in BandSignal::ALL.iter().zip(row) {
+        for (name, d) in names.iter().zip(row) {
             let amps: Vec<String> = all
                 .iter()
                 .map(|c| d.components.iter().find(|x| x.0 == *c).map_or(0.0, |x| x.2))
                 .map(|v| format!("{v:e}"))
                 .collect();
             let fn1 = d.natural_hz.map_or(String::new(), |f| f.to_string());
-            writeln!(out, "{},{},{fn1},{}", d.speed_rpm, signal.name(), amps.join(",")).map_err(io)?;
+            writeln!(out, "{},{name},{fn1},{}", d.speed_rpm, amps.join(",")).map_err(io)?;
         }
     }
     out.flush().map_err(io)

@@ -8,7 +8,10 @@ use std::path::PathBuf;
 
 use rotorbed_core::params::RPM;
 
-use super::report::{check_band_threshold, order_chart, print_bands, write_bands, BandSignal};
+use super::report::{
+    check_band_threshold, column, order_chart, paper_places, print_bands, signals_of, write_bands, BandSignal,
+};
+use super::rotor_file::{self, Schedule};
 use super::simulate::{check_sample_rate, check_settle, check_speed, faults_label, run_parameters, LOCATIONS};
 use super::{with_big_stack, AnySimulator, CliError};
 use crate::bands::{self, Detection, DEFAULT_THRESHOLD};
@@ -59,9 +62,11 @@ pub struct Args {
     /// least this fraction of the 1X amplitude.
     #[arg(long, default_value_t = DEFAULT_THRESHOLD, allow_negative_numbers = true)]
     pub band_threshold: f64,
-    /// The signal whose frequency bands are printed (`bands.csv` has all four).
-    #[arg(long, value_enum, default_value = "journal-right-y")]
-    pub bands_at: BandSignal,
+    /// The signal whose frequency bands are printed (`bands.csv` has all
+    /// four): `journal-right-y` by default. Not with `--rotor`, which
+    /// prints the bands of every probe's y.
+    #[arg(long, value_enum)]
+    pub bands_at: Option<BandSignal>,
     /// Width of the speed cells the bands are read in, rpm: a component is
     /// present in a cell when at least half of the short-time spectra there
     /// hold it.
@@ -71,9 +76,16 @@ pub struct Args {
     /// `components.csv`, the waterfalls `disk2_x_waterfall.png`,
     /// `disk2_y_waterfall.png`, `journal_right_x_waterfall.png`,
     /// `journal_right_y_waterfall.png` and the tracks `disk2_tracks.png`,
-    /// `journal_right_tracks.png`.
+    /// `journal_right_tracks.png`. With `--rotor`: the same for every
+    /// probe (`{probe}_x_waterfall.png`, …, `{probe}_tracks.png`), the CSV
+    /// columns named from its probes and rubs.
     #[arg(long)]
     pub out: PathBuf,
+    /// Rotor file (TOML, docs/rotor-file.md): run that rotor's reduced
+    /// model up, every probe measured. `--faults` switches its rubs and
+    /// looseness; `--params` may set `gravity` and `solver.*` only.
+    #[arg(long, value_name = "FILE.toml")]
+    pub rotor: Option<PathBuf>,
 }
 
 /// The default window of the short-time spectra for a run-up whose running
@@ -86,22 +98,15 @@ pub fn default_window(rate_hz_per_s: f64) -> f64 {
     }
 }
 
-/// The recorded ramp: time, speed (rpm) and every output at each sample.
-struct Ramp {
-    time: Vec<f64>,
-    speed_rpm: Vec<f64>,
-    outputs: Vec<rotorbed_core::Outputs>,
-}
-
 /// One point of the order tracks.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct TrackPoint {
     /// Time at the window's centre, s.
     pub time_s: f64,
     /// Speed there, rpm.
     pub speed_rpm: f64,
-    /// ½X, 1X, 2X of each signal in the order of [`BandSignal::ALL`], m.
-    pub orders: [[f64; 3]; 4],
+    /// ½X, 1X, 2X of each signal (each place's x then y), m.
+    pub orders: Vec<[f64; 3]>,
 }
 
 /// The index range of the samples whose angle lies within `half` of
@@ -123,7 +128,7 @@ pub fn order_tracks(
     time: &[f64],
     speed_rpm: &[f64],
     angle: &[f64],
-    signals: &[Vec<f64>; 4],
+    signals: &[Vec<f64>],
     revolutions: u32,
 ) -> Vec<TrackPoint> {
     let u = unwrap_angle(angle);
@@ -145,7 +150,7 @@ pub fn order_tracks(
     let mut centre = first + half;
     while centre + half <= last {
         let (i0, i1) = window_range(&u, centre, half, monotonic);
-        let mut orders = [[0.0; 3]; 4];
+        let mut orders = vec![[0.0; 3]; signals.len()];
         let mut complete = true;
         for (s, sig) in signals.iter().enumerate() {
             for (k, order) in [0.5, 1.0, 2.0].iter().enumerate() {
@@ -206,56 +211,117 @@ fn check(args: &Args) -> Result<(), CliError> {
     Ok(())
 }
 
+/// A recorded run-up as its analyses read it.
+struct Ramp<'a> {
+    /// Time of each sample from the start of the ramp, s.
+    time: &'a [f64],
+    /// Speed at each sample, rpm.
+    speed_rpm: &'a [f64],
+    /// Rotor angle at each sample, rad.
+    angle: &'a [f64],
+    /// Each place's x then y at each sample, m (the order of
+    /// [`signals_of`]).
+    signals: &'a [Vec<f64>],
+}
+
+/// What a run-up prints besides what every run-up does.
+struct Report {
+    /// The places measured (file stem, name for people).
+    places: Vec<(String, String)>,
+    /// The signals whose band tables are printed.
+    printed: Vec<usize>,
+    /// The run, for titles.
+    label: String,
+}
+
 /// Runs `rotorbed runup`.
 pub fn run(args: &Args) -> Result<(), CliError> {
     check(args)?;
+    let (from, to, duration, settle, rate) = (args.from_rpm, args.to_rpm, args.duration, args.settle, args.sample_rate);
+    // The speed at time t of the ramp, rpm.
+    let ramp_rpm = move |t: f64| from + (to - from) * (t / duration).min(1.0);
+    let (settle, samples) = ((settle * rate).round() as usize, (duration * rate).round() as usize);
+    let csv = args.out.join("runup.csv");
+    if let Some(path) = &args.rotor {
+        if args.bands_at.is_some() {
+            return Err("--bands-at names a signal of the built-in paper rotor; with --rotor the bands of every probe's y are printed".into());
+        }
+        let run = rotor_file::load(&args.run, path)?;
+        std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
+        let started = std::time::Instant::now();
+        let (run, rec) = with_big_stack(move || -> Result<_, CliError> {
+            let mut sim = run.simulator(from)?;
+            let schedule = Schedule { dt: 1.0 / rate, settle, settle_rpm: from, samples, t0: 0.0, speed_rpm: ramp_rpm };
+            let rec = rotor_file::record(&mut sim, &schedule)?;
+            Ok((run, rec))
+        })?;
+        let wall = started.elapsed().as_secs_f64();
+        rotor_file::write_csv(&csv, &run, &rec)?;
+        say!("run-up of rotor {}: {} samples at {rate} Hz in {wall:.1} s of wall time", run.name, rec.time.len());
+        say!("wrote {}", csv.display());
+        let places = run.places();
+        let report = Report {
+            printed: (0..places.len()).map(|l| 2 * l + 1).collect(),
+            label: format!("{from} → {to} rpm in {duration} s, rotor {}", run.name),
+            places,
+        };
+        let signals: Vec<Vec<f64>> = rec.probes.iter().flat_map(|[x, y]| [x.clone(), y.clone()]).collect();
+        let ramp = Ramp { time: &rec.time, speed_rpm: &rec.speed_rpm, angle: &rec.angle, signals: &signals };
+        return analyse(args, &ramp, &report);
+    }
     let params = run_parameters(args.run.params.as_deref(), args.run.faults, args.from_rpm)?;
     std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
 
     let started = std::time::Instant::now();
-    let (kind, from, to, duration, settle, rate) =
-        (args.run.model, args.from_rpm, args.to_rpm, args.duration, args.settle, args.sample_rate);
-    let ramp = with_big_stack(move || -> Result<Ramp, CliError> {
+    let kind = args.run.model;
+    let (time, speed_rpm, outputs) = with_big_stack(move || -> Result<_, CliError> {
         let mut sim = AnySimulator::new(kind, params)?;
         let dt = 1.0 / rate;
-        for _ in 0..(settle * rate).round() as usize {
+        for _ in 0..settle {
             sim.step(dt, from * RPM).map_err(|e| format!("settling at {from} rpm: {e}"))?;
         }
-        let samples = (duration * rate).round() as usize;
-        let mut ramp = Ramp {
-            time: Vec::with_capacity(samples),
-            speed_rpm: Vec::with_capacity(samples),
-            outputs: Vec::with_capacity(samples),
-        };
+        let (mut time, mut speed, mut outputs) =
+            (Vec::with_capacity(samples), Vec::with_capacity(samples), Vec::with_capacity(samples));
         for k in 1..=samples {
             let t = k as f64 * dt;
-            let rpm = from + (to - from) * (t / duration).min(1.0);
+            let rpm = ramp_rpm(t);
             sim.step(dt, rpm * RPM).map_err(|e| format!("at {t:.4} s of the run-up ({rpm:.0} rpm): {e}"))?;
-            ramp.time.push(t);
-            ramp.speed_rpm.push(rpm);
-            ramp.outputs.push(sim.outputs());
+            time.push(t);
+            speed.push(rpm);
+            outputs.push(sim.outputs());
         }
-        Ok(ramp)
+        Ok((time, speed, outputs))
     })?;
     let wall = started.elapsed().as_secs_f64();
-
-    let csv = args.out.join("runup.csv");
     {
         let io = |e: std::io::Error| format!("cannot write {}: {e}", csv.display());
         let mut out = std::io::BufWriter::new(std::fs::File::create(&csv).map_err(io)?);
         writeln!(out, "{}", super::csv_header()).map_err(io)?;
-        for ((t, rpm), o) in ramp.time.iter().zip(&ramp.speed_rpm).zip(&ramp.outputs) {
+        for ((t, rpm), o) in time.iter().zip(&speed_rpm).zip(&outputs) {
             writeln!(out, "{}", super::csv_row(*t, *rpm, o)).map_err(io)?;
         }
         out.flush().map_err(io)?;
     }
+    let label = format!("{from} → {to} rpm in {duration} s, {}, {} model", faults_label(&params), kind.name());
+    say!("run-up {label}: {} samples at {rate} Hz in {wall:.1} s of wall time", time.len());
+    say!("wrote {}", csv.display());
+    let column = |f: fn(&rotorbed_core::Outputs) -> f64| -> Vec<f64> { outputs.iter().map(f).collect() };
+    let signals: Vec<Vec<f64>> = LOCATIONS.iter().flat_map(|l| [column(l.x), column(l.y)]).collect();
+    let report = Report {
+        places: paper_places(),
+        printed: vec![args.bands_at.unwrap_or(BandSignal::JournalRightY).position()],
+        label,
+    };
+    let angle = column(|o| o.rotor_angle);
+    analyse(args, &Ramp { time: &time, speed_rpm: &speed_rpm, angle: &angle, signals: &signals }, &report)
+}
 
-    let column = |f: fn(&rotorbed_core::Outputs) -> f64| -> Vec<f64> { ramp.outputs.iter().map(f).collect() };
-    let signals: [Vec<f64>; 4] = BandSignal::ALL.map(|s| {
-        let (l, a) = s.index();
-        column(if a == 0 { LOCATIONS[l].x } else { LOCATIONS[l].y })
-    });
-
+/// The waterfalls, order tracks and bands of a recorded run-up.
+fn analyse(args: &Args, ramp: &Ramp, report: &Report) -> Result<(), CliError> {
+    let (from, to, duration, rate) = (args.from_rpm, args.to_rpm, args.duration, args.sample_rate);
+    let signals = ramp.signals;
+    let described = signals_of(&report.places);
+    let names: Vec<String> = described.iter().map(|s| s.0.clone()).collect();
     // Short-time spectra, half-overlapping Hann windows.
     let rate_hz = (to - from).abs() / 60.0 / duration;
     let window = args.window.unwrap_or_else(|| default_window(rate_hz).min(duration));
@@ -266,13 +332,13 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let t_w = len as f64 / rate;
     let tolerance_bins = 1.0 + 0.5 * rate_hz * t_w * t_w;
     let mut speeds = Vec::new();
-    let mut spectra: [Vec<Vec<f64>>; 4] = Default::default();
-    let mut detections: Vec<[Detection; 4]> = Vec::new();
+    let mut spectra: Vec<Vec<Vec<f64>>> = vec![Vec::new(); signals.len()];
+    let mut detections: Vec<Vec<Detection>> = Vec::new();
     let mut freqs = Vec::new();
     let mut start = 0;
     while start + len <= ramp.time.len() {
         let rpm = ramp.speed_rpm[start..start + len].iter().sum::<f64>() / len as f64;
-        let mut row: Vec<Detection> = Vec::with_capacity(4);
+        let mut row: Vec<Detection> = Vec::with_capacity(signals.len());
         for (s, sig) in signals.iter().enumerate() {
             let mut sp = amplitude_spectrum(&detrend(&sig[start..start + len]), rate);
             sp.amplitudes[0] = 0.0;
@@ -283,39 +349,37 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             spectra[s].push(sp.amplitudes);
         }
         speeds.push(rpm);
-        detections.push(row.try_into().expect("four signals"));
+        detections.push(row);
         start += hop;
     }
-    let tracks =
-        order_tracks(&ramp.time, &ramp.speed_rpm, &column(|o| o.rotor_angle), &signals, args.track_revolutions);
+    let tracks = order_tracks(ramp.time, ramp.speed_rpm, ramp.angle, signals, args.track_revolutions);
 
-    let label = format!("{from} → {to} rpm in {duration} s, {}, {} model", faults_label(&params), kind.name());
+    let label = &report.label;
+    let cells = cell_detections(&detections, signals.len(), args.bands_step_rpm);
     if !speeds.is_empty() {
-        for signal in BandSignal::ALL {
-            let (l, a) = signal.index();
+        for (s, (name, _)) in described.iter().enumerate() {
+            let (place, axis) = (&report.places[s / 2].1, ["horizontal x", "vertical y"][s % 2]);
             waterfall(
-                &args.out.join(format!("{}_waterfall.png", signal.name())),
-                &format!("Run-up waterfall, {} {}, {label}", LOCATIONS[l].name, ["horizontal x", "vertical y"][a]),
+                &args.out.join(format!("{name}_waterfall.png")),
+                &format!("Run-up waterfall, {place} {axis}, {label}"),
                 &speeds,
                 &freqs,
-                &spectra[signal.position()],
+                &spectra[s],
             )?;
         }
-        write_bands(&args.out, &cell_detections(&detections, args.bands_step_rpm))?;
+        write_bands(&args.out, &names, &cells)?;
     }
-    write_tracks(&args.out, &tracks)?;
-    for (l, loc) in LOCATIONS.iter().enumerate() {
+    write_tracks(&args.out, &names, &tracks)?;
+    for (l, (stem, name)) in report.places.iter().enumerate() {
         let rows: Vec<(f64, [f64; 3], [f64; 3])> =
             tracks.iter().map(|p| (p.speed_rpm, p.orders[2 * l], p.orders[2 * l + 1])).collect();
         order_chart(
-            &args.out.join(format!("{}_tracks.png", loc.stem)),
-            &format!("½X, 1X and 2X order tracks, {}, {label}", loc.name),
+            &args.out.join(format!("{stem}_tracks.png")),
+            &format!("½X, 1X and 2X order tracks, {name}, {label}"),
             &rows,
         )?;
     }
 
-    say!("run-up {label}: {} samples at {rate} Hz in {wall:.1} s of wall time", ramp.time.len());
-    say!("wrote {}", csv.display());
     say!(
         "short-time spectra: {} windows of {:.3} s ({:.2} Hz bins), half overlapping; order tracks: {} windows of {} revolutions",
         speeds.len(),
@@ -327,22 +391,23 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if speeds.is_empty() {
         say!("(the run-up is shorter than one window: no waterfall, no bands)");
     } else {
-        print_bands(
-            args.bands_at,
-            args.band_threshold,
-            &format!("{} rpm cells at their centres, a component in half the cell's spectra", args.bands_step_rpm),
-            &cell_detections(&detections, args.bands_step_rpm),
-        );
+        let grid =
+            format!("{} rpm cells at their centres, a component in half the cell's spectra", args.bands_step_rpm);
+        for &s in &report.printed {
+            print_bands(&described[s].1, args.band_threshold, &grid, &column(&cells, s));
+        }
     }
     say!("\nwrote the waterfalls, tracks and bands to {}", args.out.display());
     Ok(())
 }
 
-/// The windows' detections gathered into speed cells, signal by signal.
-fn cell_detections(detections: &[[Detection; 4]], step_rpm: f64) -> Vec<[Detection; 4]> {
+/// The windows' detections (`signals` of them in each) gathered into speed
+/// cells, signal by signal.
+fn cell_detections(detections: &[Vec<Detection>], signals: usize, step_rpm: f64) -> Vec<Vec<Detection>> {
     let per_signal: Vec<Vec<Detection>> =
-        (0..4).map(|s| bands::cells(&detections.iter().map(|d| d[s].clone()).collect::<Vec<_>>(), step_rpm)).collect();
-    (0..per_signal[0].len()).map(|i| std::array::from_fn(|s| per_signal[s][i].clone())).collect()
+        (0..signals).map(|s| bands::cells(&column(detections, s), step_rpm)).collect();
+    let cells = per_signal.first().map_or(0, Vec::len);
+    (0..cells).map(|i| per_signal.iter().map(|c| c[i].clone()).collect()).collect()
 }
 
 /// `x` less its least-squares straight line: a run-up's window holds the
@@ -362,15 +427,15 @@ pub fn detrend(x: &[f64]) -> Vec<f64> {
     x.iter().enumerate().map(|(i, v)| v - xm - slope * (i as f64 - tm)).collect()
 }
 
-/// `tracks.csv`: time, speed and ½X, 1X, 2X of each signal.
-fn write_tracks(dir: &std::path::Path, tracks: &[TrackPoint]) -> Result<(), CliError> {
+/// `tracks.csv`: time, speed and ½X, 1X, 2X of each signal (`names`).
+fn write_tracks(dir: &std::path::Path, names: &[String], tracks: &[TrackPoint]) -> Result<(), CliError> {
     let path = dir.join("tracks.csv");
     let io = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
     let mut out = std::io::BufWriter::new(std::fs::File::create(&path).map_err(io)?);
     let mut header = vec!["time_s".to_string(), "speed_rpm".to_string()];
-    for s in BandSignal::ALL {
+    for name in names {
         for order in ["half_x", "1x", "2x"] {
-            header.push(format!("{}_{order}_m", s.name()));
+            header.push(format!("{name}_{order}_m"));
         }
     }
     writeln!(out, "{}", header.join(",")).map_err(io)?;

@@ -13,14 +13,18 @@ use std::path::PathBuf;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
-use super::report::{check_band_threshold, order_chart, print_bands, write_bands, BandSignal};
+use super::report::{
+    check_band_threshold, column, order_chart, paper_places, print_bands, signals_of, write_bands, BandSignal,
+};
+use super::rotor_file::{self, Schedule};
 use super::simulate::{
-    check_sample_rate, check_settle, check_speed, faults_label, record, run_parameters, summarise, Summary, LOCATIONS,
+    check_sample_rate, check_settle, check_speed, faults_label, record, run_parameters, summarise_xy, Summary, Trace,
+    LOCATIONS,
 };
 use super::CliError;
 use crate::bands::{self, Detection, DEFAULT_THRESHOLD};
 use crate::plot::{line_chart, waterfall, Chart, Series, Style};
-use crate::signal::{amplitude_spectrum, poincare, Spectrum};
+use crate::signal::{amplitude_spectrum, Spectrum};
 
 /// Default settling time at each speed, s.
 pub const DEFAULT_SETTLE_S: f64 = 1.5;
@@ -64,17 +68,25 @@ pub struct Args {
     #[arg(long, default_value_t = DEFAULT_THRESHOLD, allow_negative_numbers = true)]
     pub band_threshold: f64,
     /// The signal whose frequency bands are printed (`bands.csv` has all
-    /// four): the right journal's vertical displacement by default, the
-    /// paper's measuring point (node 25, y).
-    #[arg(long, value_enum, default_value = "journal-right-y")]
-    pub bands_at: BandSignal,
+    /// four): the right journal's vertical displacement (`journal-right-y`)
+    /// by default, the paper's measuring point (node 25, y). Not with
+    /// `--rotor`, which prints the bands of every probe's y.
+    #[arg(long, value_enum)]
+    pub bands_at: Option<BandSignal>,
     /// Output folder (created): `peaks.csv`, `bands.csv`, `components.csv`,
     /// `bifurcation.csv`, `bifurcation.png`, `disk2_peaks.png`,
     /// `journal_right_peaks.png`, and the waterfalls `disk2_x_waterfall.png`,
     /// `disk2_y_waterfall.png`, `journal_right_x_waterfall.png`,
-    /// `journal_right_y_waterfall.png`.
+    /// `journal_right_y_waterfall.png`. With `--rotor`: the same for every
+    /// probe (`{probe}_peaks.png`, `{probe}_x_waterfall.png`, …), each
+    /// probe's `{probe}_bifurcation.png`, and every probe in the CSV files.
     #[arg(long)]
     pub out: PathBuf,
+    /// Rotor file (TOML, docs/rotor-file.md): sweep that rotor's reduced
+    /// model, every probe measured. `--faults` switches its rubs and
+    /// looseness; `--params` may set `gravity` and `solver.*` only.
+    #[arg(long, value_name = "FILE.toml")]
+    pub rotor: Option<PathBuf>,
 }
 
 /// The speeds of the grid, rpm.
@@ -110,16 +122,18 @@ pub fn record_samples(record_s: f64, speed_rpm: f64, sample_rate_hz: f64) -> usi
 pub struct Point {
     /// Speed, rpm.
     pub speed_rpm: f64,
-    /// Per location of [`LOCATIONS`]: the order peaks and period count.
+    /// Per place: the order peaks and period count.
     pub summaries: Vec<Summary>,
-    /// Per location: amplitude spectra of x and y, on the common
-    /// frequency grid of the waterfall, m.
+    /// Per place: amplitude spectra of x and y, on the common frequency
+    /// grid of the waterfall, m.
     pub spectra: Vec<[Vec<f64>; 2]>,
-    /// The frequency components of each signal, in the order of
-    /// [`BandSignal::ALL`].
-    pub detections: [Detection; 4],
-    /// Disc 2's once-per-revolution samples `(x, y)`, m.
-    pub disc2_poincare: Vec<(f64, f64)>,
+    /// The frequency components of each signal: each place's x then y.
+    pub detections: Vec<Detection>,
+    /// Per place: its once-per-revolution samples `(x, y)`, m.
+    pub poincare: Vec<Vec<(f64, f64)>>,
+    /// Per rub: the fraction of the samples in contact and the largest
+    /// normal force, N.
+    pub rubs: Vec<(f64, f64)>,
 }
 
 /// Resamples a spectrum (bins `df` apart) onto `grid` by taking, for each
@@ -151,6 +165,33 @@ fn regrid(freqs: &[f64], amps: &[f64], grid: &[f64]) -> Vec<f64> {
         .collect()
 }
 
+/// One speed's recording as the sweep reads it.
+pub struct Measured {
+    /// Simulation time of each sample, s.
+    pub time: Vec<f64>,
+    /// Rotor angle at each sample, rad.
+    pub angle: Vec<f64>,
+    /// Each place's x and y at each sample, m.
+    pub xy: Vec<[Vec<f64>; 2]>,
+    /// Each rub's fraction of the samples in contact and largest normal
+    /// force, N.
+    pub rubs: Vec<(f64, f64)>,
+}
+
+/// What a sweep writes and prints besides what every sweep does.
+struct Report {
+    /// The places measured (file stem, name for people).
+    places: Vec<(String, String)>,
+    /// The rubs' names, for their columns of `peaks.csv`.
+    rubs: Vec<String>,
+    /// The places of `bifurcation.csv`, each with the file of its diagram.
+    bifurcation: Vec<(usize, String)>,
+    /// The signals whose band tables are printed.
+    printed: Vec<usize>,
+    /// The run, for titles.
+    label: String,
+}
+
 /// Runs `rotorbed sweep`.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let speeds = grid(args.from_rpm, args.to_rpm, args.step_rpm)?;
@@ -160,10 +201,80 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     }
     check_sample_rate(args.sample_rate)?;
     check_band_threshold(args.band_threshold)?;
+    let (settle, rec_s, rate) = (args.settle, args.record, args.sample_rate);
+    if let Some(path) = &args.rotor {
+        if args.bands_at.is_some() {
+            return Err("--bands-at names a signal of the built-in paper rotor; with --rotor the bands of every probe's y are printed".into());
+        }
+        // The file read and reduced once, before any work.
+        let run = rotor_file::load(&args.run, path)?;
+        std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
+        let places = run.places();
+        let report = Report {
+            bifurcation: places
+                .iter()
+                .enumerate()
+                .map(|(i, (stem, _))| (i, format!("{stem}_bifurcation.png")))
+                .collect(),
+            printed: (0..places.len()).map(|l| 2 * l + 1).collect(),
+            label: format!("rotor {}", run.name),
+            rubs: run.rubs.clone(),
+            places,
+        };
+        let measure = |rpm: f64| -> Result<Measured, CliError> {
+            let mut sim = run.simulator(rpm)?;
+            let dt = 1.0 / rate;
+            let settle = (settle * rate).round() as usize;
+            let samples = record_samples(rec_s, rpm, rate);
+            let schedule =
+                Schedule { dt, settle, settle_rpm: rpm, samples, t0: settle as f64 * dt, speed_rpm: |_| rpm };
+            let rec = rotor_file::record(&mut sim, &schedule).map_err(|e| format!("at {rpm} rpm: {e}"))?;
+            let rubs = rec
+                .rub_contact
+                .iter()
+                .zip(&rec.rub_force)
+                .map(|(c, f)| {
+                    let touching = c.iter().filter(|&&t| t).count() as f64 / c.len().max(1) as f64;
+                    (touching, f.iter().fold(0.0_f64, |a, &b| a.max(b)))
+                })
+                .collect();
+            Ok(Measured { time: rec.time, angle: rec.angle, xy: rec.probes, rubs })
+        };
+        return sweep(args, &speeds, &report, measure);
+    }
     // Parameters checked once up front, so a bad file fails before any work.
     let base = run_parameters(args.run.params.as_deref(), args.run.faults, speeds[0])?;
     std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
+    let signal = args.bands_at.unwrap_or(BandSignal::JournalRightY);
+    let report = Report {
+        places: paper_places(),
+        // The paper rotor's rub is in `simulate`'s and `runup`'s CSV.
+        rubs: Vec::new(),
+        // Disc 2's.
+        bifurcation: vec![(0, "bifurcation.png".into())],
+        printed: vec![signal.position()],
+        label: format!("{}, {} model", faults_label(&base), args.run.model.name()),
+    };
+    let kind = args.run.model;
+    let measure = |rpm: f64| -> Result<Measured, CliError> {
+        let mut p = base;
+        p.initial_speed = rpm * rotorbed_core::params::RPM;
+        let rec = record(kind, p, rpm, settle, record_samples(rec_s, rpm, rate), rate)?;
+        let xy = LOCATIONS.iter().map(|l| [rec.column(l.x), rec.column(l.y)]).collect();
+        Ok(Measured { angle: rec.column(|o| o.rotor_angle), time: rec.time, xy, rubs: Vec::new() })
+    };
+    sweep(args, &speeds, &report, measure)
+}
 
+/// The sweep of `speeds`, each measured by `measure`, and its report.
+fn sweep(
+    args: &Args,
+    speeds: &[f64],
+    report: &Report,
+    measure: impl Fn(f64) -> Result<Measured, CliError> + Sync,
+) -> Result<(), CliError> {
+    let places = &report.places;
+    let signals = signals_of(places);
     // The waterfall's common frequency grid: 1 Hz (or the record's
     // resolution) up to 2.5× the top running frequency, below Nyquist.
     let top_hz = speeds.iter().fold(0.0f64, |m, s| m.max(s.abs() / 60.0));
@@ -184,40 +295,41 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         .build()
         .map_err(|e| format!("cannot start the worker threads: {e}"))?;
     let started = std::time::Instant::now();
-    let (kind, settle, rec_s, rate) = (args.run.model, args.settle, args.record, args.sample_rate);
-    let threshold = args.band_threshold;
+    let (rate, threshold) = (args.sample_rate, args.band_threshold);
     let results: Result<Vec<Point>, CliError> = pool.install(|| {
         speeds
             .par_iter()
             .map(|&rpm| {
-                let mut p = base;
-                p.initial_speed = rpm * rotorbed_core::params::RPM;
-                let rec = record(kind, p, rpm, settle, record_samples(rec_s, rpm, rate), rate)?;
-                let mut summaries = Vec::new();
-                let mut spectra = Vec::new();
-                let mut detections = Vec::with_capacity(4);
-                for loc in &LOCATIONS {
-                    summaries.push(summarise(&rec, loc).0);
+                let m = measure(rpm)?;
+                let trace = Trace { time: &m.time, angle: &m.angle, speed_rpm: rpm, sample_rate_hz: rate };
+                let mut point = Point {
+                    speed_rpm: rpm,
+                    summaries: Vec::new(),
+                    spectra: Vec::new(),
+                    detections: Vec::new(),
+                    poincare: Vec::new(),
+                    rubs: m.rubs.clone(),
+                };
+                for [x, y] in &m.xy {
+                    let (summary, pts) = summarise_xy(&trace, x, y);
+                    point.summaries.push(summary);
+                    point.poincare.push(pts);
                     // Bin 0 holds the mean (the static position): not a vibration.
-                    let spectrum = |axis: fn(&rotorbed_core::Outputs) -> f64| -> Spectrum {
-                        let mut s = amplitude_spectrum(&rec.column(axis), rate);
+                    let spectrum = |v: &[f64]| -> Spectrum {
+                        let mut s = amplitude_spectrum(v, rate);
                         s.amplitudes[0] = 0.0;
                         s
                     };
-                    let (sx, sy) = (spectrum(loc.x), spectrum(loc.y));
-                    detections.push(bands::detect(&sx, rpm, threshold));
-                    detections.push(bands::detect(&sy, rpm, threshold));
-                    spectra.push([
+                    let (sx, sy) = (spectrum(x), spectrum(y));
+                    point.detections.push(bands::detect(&sx, rpm, threshold));
+                    point.detections.push(bands::detect(&sy, rpm, threshold));
+                    point.spectra.push([
                         regrid(&sx.freqs_hz, &sx.amplitudes, &f_grid),
                         regrid(&sy.freqs_hz, &sy.amplitudes, &f_grid),
                     ]);
                 }
-                let disc2 = &LOCATIONS[0];
-                let disc2_poincare =
-                    poincare(&rec.column(|o| o.rotor_angle), &rec.column(disc2.x), &rec.column(disc2.y));
                 bar.inc(1);
-                let detections = detections.try_into().expect("two locations, two axes");
-                Ok(Point { speed_rpm: rpm, summaries, spectra, detections, disc2_poincare })
+                Ok(point)
             })
             .collect()
     });
@@ -230,15 +342,18 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let io = |e: std::io::Error| format!("cannot write {}: {e}", csv.display());
     let mut out = std::io::BufWriter::new(std::fs::File::create(&csv).map_err(io)?);
     let mut header = vec!["speed_rpm".to_string()];
-    for loc in &LOCATIONS {
+    for (stem, _) in places {
         for axis in ["x", "y"] {
             for order in ["half_x", "1x", "2x"] {
-                header.push(format!("{}_{axis}_{order}_m", loc.stem));
+                header.push(format!("{stem}_{axis}_{order}_m"));
             }
         }
-        header.push(format!("{}_period_count", loc.stem));
-        header.push(format!("{}_revolutions", loc.stem));
-        header.push(format!("{}_period", loc.stem));
+        header.push(format!("{stem}_period_count"));
+        header.push(format!("{stem}_revolutions"));
+        header.push(format!("{stem}_period"));
+    }
+    for rub in &report.rubs {
+        header.extend([format!("{rub}_contact_fraction"), format!("{rub}_peak_normal_force_N")]);
     }
     writeln!(out, "{}", header.join(",")).map_err(io)?;
     for p in &points {
@@ -251,22 +366,26 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             row.push(s.revolutions.to_string());
             row.push(s.motion.period().to_string());
         }
+        for (touching, peak) in &p.rubs {
+            row.extend([format!("{touching}"), format!("{peak:e}")]);
+        }
         writeln!(out, "{}", row.join(",")).map_err(io)?;
     }
     out.flush().map_err(io)?;
-    let detections: Vec<[Detection; 4]> = points.iter().map(|p| p.detections.clone()).collect();
-    write_bands(&args.out, &detections)?;
-    write_bifurcation(&args.out, &points)?;
+    let names: Vec<String> = signals.iter().map(|s| s.0.clone()).collect();
+    let detections: Vec<Vec<Detection>> = points.iter().map(|p| p.detections.clone()).collect();
+    write_bands(&args.out, &names, &detections)?;
+    write_bifurcation(&args.out, places, &report.bifurcation, &points)?;
 
-    let label = format!("{}, {} model", faults_label(&base), args.run.model.name());
-    for (li, loc) in LOCATIONS.iter().enumerate() {
+    let label = &report.label;
+    for (li, (stem, name)) in places.iter().enumerate() {
         for (ai, axis) in ["x", "y"].iter().enumerate() {
             let amps: Vec<Vec<f64>> = points.iter().map(|p| p.spectra[li][ai].clone()).collect();
-            let name = if ai == 0 { "horizontal x" } else { "vertical y" };
+            let direction = if ai == 0 { "horizontal x" } else { "vertical y" };
             waterfall(
-                &args.out.join(format!("{}_{axis}_waterfall.png", loc.stem)),
-                &format!("Spectrum waterfall, {} {name}, {label}", loc.name),
-                &speeds,
+                &args.out.join(format!("{stem}_{axis}_waterfall.png")),
+                &format!("Spectrum waterfall, {name} {direction}, {label}"),
+                speeds,
                 &f_grid,
                 &amps,
             )?;
@@ -274,12 +393,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         let rows: Vec<(f64, [f64; 3], [f64; 3])> =
             points.iter().map(|p| (p.speed_rpm, p.summaries[li].peaks_x, p.summaries[li].peaks_y)).collect();
         order_chart(
-            &args.out.join(format!("{}_peaks.png", loc.stem)),
-            &format!("½X, 1X and 2X peak amplitudes, {}, {label}", loc.name),
+            &args.out.join(format!("{stem}_peaks.png")),
+            &format!("½X, 1X and 2X peak amplitudes, {name}, {label}"),
             &rows,
         )?;
     }
-    bifurcation_chart(&args.out.join("bifurcation.png"), &label, &points)?;
+    for (place, file) in &report.bifurcation {
+        bifurcation_chart(&args.out.join(file), &places[*place].1, label, &points, *place)?;
+    }
     say!(
         "swept {} speeds ({} to {} rpm) in {wall:.1} s of wall time on {} threads: settle {} s, record ~{} s each at {} Hz",
         speeds.len(),
@@ -303,8 +424,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             s.motion.label()
         );
     }
-    say!("(disc 2; points = distinct Poincaré points / revolutions recorded; motion: docs/cli.md)");
-    print_bands(args.bands_at, args.band_threshold, &format!("{} rpm grid", args.step_rpm), &detections);
+    say!("({}; points = distinct Poincaré points / revolutions recorded; motion: docs/cli.md)", places[0].1);
+    for &s in &report.printed {
+        let grid = format!("{} rpm grid", args.step_rpm);
+        print_bands(&signals[s].1, args.band_threshold, &grid, &column(&detections, s));
+    }
     say!(
         "\nwrote {}, bands.csv, components.csv, bifurcation.csv and the pictures to {}",
         csv.display(),
@@ -313,18 +437,25 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     Ok(())
 }
 
-/// The bifurcation diagram: disc 2's once-per-revolution vertical
-/// displacement against speed (one dot a revolution: one dot a speed is a
-/// period-1 motion, n dots period n, a smear no period).
-fn bifurcation_chart(path: &std::path::Path, label: &str, points: &[Point]) -> Result<(), CliError> {
+/// The bifurcation diagram of place `place` (`name` for people): its
+/// once-per-revolution vertical displacement against speed (one dot a
+/// revolution: one dot a speed is a period-1 motion, n dots period n, a
+/// smear no period).
+fn bifurcation_chart(
+    path: &std::path::Path,
+    name: &str,
+    label: &str,
+    points: &[Point],
+    place: usize,
+) -> Result<(), CliError> {
     let dots: Vec<(f64, f64)> =
-        points.iter().flat_map(|p| p.disc2_poincare.iter().map(move |&(_, y)| (p.speed_rpm, y * 1e6))).collect();
+        points.iter().flat_map(|p| p.poincare[place].iter().map(move |&(_, y)| (p.speed_rpm, y * 1e6))).collect();
     line_chart(
         path,
         &Chart {
-            title: &format!("Bifurcation diagram, disc 2, {label}"),
+            title: &format!("Bifurcation diagram, {name}, {label}"),
             x_label: "rotor speed (rpm)",
-            y_label: "disc 2 y once per revolution (µm)",
+            y_label: &format!("{name} y once per revolution (µm)"),
             series: vec![Series::new("", dots, Style::Dots)],
             x_range: None,
             y_range: None,
@@ -333,15 +464,33 @@ fn bifurcation_chart(path: &std::path::Path, label: &str, points: &[Point]) -> R
     )
 }
 
-/// `bifurcation.csv`: every once-per-revolution sample of disc 2.
-fn write_bifurcation(dir: &std::path::Path, points: &[Point]) -> Result<(), CliError> {
+/// `bifurcation.csv`: every once-per-revolution sample of the places of
+/// `charts`, one row a revolution (the samples fall at the same rotor
+/// angle, so every place has one a revolution).
+fn write_bifurcation(
+    dir: &std::path::Path,
+    places: &[(String, String)],
+    charts: &[(usize, String)],
+    points: &[Point],
+) -> Result<(), CliError> {
     let path = dir.join("bifurcation.csv");
     let io = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
     let mut out = std::io::BufWriter::new(std::fs::File::create(&path).map_err(io)?);
-    writeln!(out, "speed_rpm,disk2_x_m,disk2_y_m").map_err(io)?;
+    let mut header = vec!["speed_rpm".to_string()];
+    for (place, _) in charts {
+        let stem = &places[*place].0;
+        header.extend([format!("{stem}_x_m"), format!("{stem}_y_m")]);
+    }
+    writeln!(out, "{}", header.join(",")).map_err(io)?;
     for p in points {
-        for (x, y) in &p.disc2_poincare {
-            writeln!(out, "{},{x:e},{y:e}", p.speed_rpm).map_err(io)?;
+        let revolutions = charts.iter().map(|(place, _)| p.poincare[*place].len()).min().unwrap_or(0);
+        for k in 0..revolutions {
+            let mut row = format!("{}", p.speed_rpm);
+            for (place, _) in charts {
+                let (x, y) = p.poincare[*place][k];
+                row.push_str(&format!(",{x:e},{y:e}"));
+            }
+            writeln!(out, "{row}").map_err(io)?;
         }
     }
     out.flush().map_err(io)
