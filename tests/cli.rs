@@ -209,8 +209,8 @@ fn runup_writes_the_csv_waterfalls_and_tracks() {
 #[test]
 fn the_main_job_writes_the_runup_csv_and_its_waterfalls() {
     let script = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scripts/run")).unwrap();
-    let line = script.lines().find(|l| l.contains("then set -- ")).expect("scripts/run sets its default arguments");
-    let defaults = line.split("set -- ").nth(1).unwrap().split(';').next().unwrap();
+    let line = script.lines().find(|l| l.starts_with("defaults=(")).expect("scripts/run sets its default arguments");
+    let defaults = line.trim_start_matches("defaults=(").trim_end_matches(')');
     let mut args: Vec<String> = defaults.split_whitespace().map(String::from).collect();
     let dir = scratch("main-job");
     let at = args.iter().position(|a| a == "--out").unwrap();
