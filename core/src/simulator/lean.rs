@@ -89,20 +89,25 @@ struct Operator<const H: usize, const NL: usize> {
 
 impl<const H: usize, const NL: usize> Operator<H, NL> {
     /// No operator yet (`h` is no step length).
-    const EMPTY: Self = Self {
-        h: f64::NAN.to_bits(),
-        coefficients: [0.0; 6],
-        pencil: Pencil::EMPTY,
-        vm: [[0.0; H]; H],
-        va: [[0.0; H]; H],
-        damping: [0.0; 2],
-        weight: [0.0; H],
-        unbalance: [[0.0; H]; MAX_UNBALANCES],
-        pedestal: [[0.0; 2]; MAX_PEDESTALS],
-        s: f64::NAN.to_bits(),
-        d: [C::ZERO; H],
-        compliance: SMatrix::from_array_storage(nalgebra::ArrayStorage([[0.0; NL]; NL])),
-    };
+    ///
+    /// Built field by field where it is called at run time: its arrays of
+    /// zeros become memsets, not a copy of a constant in flash.
+    const fn empty() -> Self {
+        Self {
+            h: f64::NAN.to_bits(),
+            coefficients: [0.0; 6],
+            pencil: Pencil::EMPTY,
+            vm: [[0.0; H]; H],
+            va: [[0.0; H]; H],
+            damping: [0.0; 2],
+            weight: [0.0; H],
+            unbalance: [[0.0; H]; MAX_UNBALANCES],
+            pedestal: [[0.0; 2]; MAX_PEDESTALS],
+            s: f64::NAN.to_bits(),
+            d: [C::ZERO; H],
+            compliance: SMatrix::from_array_storage(nalgebra::ArrayStorage([[0.0; NL]; NL])),
+        }
+    }
 
     /// Makes this the operator of step length `h`, in place.
     // Rare (a new step length): cold, and out of line so that its
@@ -196,8 +201,11 @@ pub(crate) struct Lean<const H: usize, const NL: usize> {
 }
 
 impl<const H: usize, const NL: usize> Lean<H, NL> {
-    /// No operator built yet.
-    pub(crate) const NEW: Self = Self { operator: Operator::EMPTY, work: NewtonWork::NEW };
+    /// No operator built yet (at run time: memsets and two stores, no
+    /// constant the size of the engine in flash).
+    pub(crate) const fn new() -> Self {
+        Self { operator: Operator::empty(), work: NewtonWork::NEW }
+    }
 
     /// Forgets the operator (it is built again at the next step).
     pub(crate) fn reset(&mut self) {

@@ -114,9 +114,8 @@ impl Simulator<N_DOF> {
     /// microcontroller's RAM would feel (the value returned by `new` is
     /// moved through its callers' frames).
     pub fn new_in(slot: &mut Option<Self>, params: Parameters) -> Result<&mut Self, BuildError> {
-        const SHELL: Simulator = Simulator::shell(RotorModel::reduced());
-        let sim = slot.insert(SHELL);
-        if let Err(e) = sim.rebuild(params) {
+        let sim = Self::shell_in(slot, RotorModel::reduced());
+        if let Err(e) = sim.rebuild_paper(params) {
             *slot = None;
             return Err(e);
         }
@@ -131,7 +130,7 @@ impl<const N: usize, const H: usize, const NL: usize> Simulator<N, H, NL> {
     /// equilibrium at `params.initial_speed`.
     pub fn with_model(params: Parameters, model: &'static RotorModel<H>) -> Result<Self, BuildError> {
         let mut sim = Self::shell(model);
-        sim.rebuild(params)?;
+        sim.rebuild_paper(params)?;
         Ok(sim)
     }
 
@@ -161,7 +160,7 @@ impl<const N: usize, const H: usize, const NL: usize> Simulator<N, H, NL> {
         model: &'static RotorModel<H>,
         layout: Layout,
     ) -> Result<&'s mut Self, BuildError> {
-        let sim = slot.insert(Self::shell(model));
+        let sim = Self::shell_in(slot, model);
         if let Err(e) = sim.rebuild_with_layout(params, layout) {
             *slot = None;
             return Err(e);
@@ -185,15 +184,23 @@ impl<const N: usize, const H: usize, const NL: usize> Simulator<N, H, NL> {
     }
 
     /// Storage for a simulator of `model`, all zeros: what
-    /// [`Simulator::rebuild`] fills in place.
+    /// [`Simulator::rebuild`] fills in place. Built at run time, mostly by
+    /// memsets: a constant simulator would be a copy of its bytes in flash.
     const fn shell(model: &'static RotorModel<H>) -> Self {
         Self {
             model: Model::shell(model),
-            engine: Lean::NEW,
+            engine: Lean::new(),
             state: State::at_rest(0.0),
             last_stats: StepStats { steps: 0, newton_iterations: 0, multiplier_passes: 0, jacobians: 0 },
             paper: true,
         }
+    }
+
+    /// [`Simulator::shell`] put into `slot`, in a frame of its own (any
+    /// temporary it takes is gone before the simulator is built).
+    #[inline(never)]
+    fn shell_in<'s>(slot: &'s mut Option<Self>, model: &'static RotorModel<H>) -> &'s mut Self {
+        slot.insert(Self::shell(model))
     }
 
     /// Rebuilds this simulator in place for `params` (the same model), as
@@ -203,6 +210,18 @@ impl<const N: usize, const H: usize, const NL: usize> Simulator<N, H, NL> {
     pub fn rebuild(&mut self, params: Parameters) -> Result<(), BuildError> {
         let layout = if self.paper { Layout::paper(&params, self.model.rotor) } else { self.model.layout() };
         self.rebuild_with(params, layout)
+    }
+
+    /// Rebuilds this simulator in place for `params` with the paper rotor's
+    /// layout of them ([`Layout::paper`]), kept from then on: what
+    /// [`Simulator::rebuild`] does for [`Simulator::new`]'s and
+    /// [`Simulator::with_model`]'s, without the code that copies another
+    /// layout (a firmware of the paper rotor links none). On error it is
+    /// left as it was.
+    pub fn rebuild_paper(&mut self, params: Parameters) -> Result<(), BuildError> {
+        self.rebuild_with(params, Layout::paper(&params, self.model.rotor))?;
+        self.paper = true;
+        Ok(())
     }
 
     /// [`Simulator::rebuild`] with `layout`.
@@ -215,9 +234,12 @@ impl<const N: usize, const H: usize, const NL: usize> Simulator<N, H, NL> {
         if N != 2 * (H + q) || NL != 2 * (p + q) || p > H {
             return Err(BuildError::Layout);
         }
-        // Built aside and moved in once whole: on error `self` is untouched.
-        let mut model = Model::healthy(params, self.model.rotor, layout)?;
-        let mut state = model.place_at_rest::<N, NL>()?;
+        // Built aside, in place, and moved in once whole: on error `self`
+        // is untouched.
+        let mut model = Model::shell(self.model.rotor);
+        model.make_healthy(params, layout)?;
+        let mut state = State::at_rest(0.0);
+        model.place_at_rest::<N, NL>(&mut state)?;
         state.drive_torque = SpinImpulse::new(&model, &state).at_start();
         start_is_finite(&state, params.initial_speed)?;
         self.model = model;

@@ -177,16 +177,14 @@ pub(crate) struct Model<const H: usize> {
 }
 
 impl<const H: usize> Model<H> {
-    /// The model of the healthy rotor (its bearings, no rub, every pedestal
-    /// on its linear support) with `params` (validated: the run's
-    /// values), the shaft `rotor` and its `layout`.
+    /// Makes this the model of the healthy rotor (its bearings, no rub,
+    /// every pedestal on its linear support) with `params` (validated: the
+    /// run's values), its shaft and `layout`: in place, so that no model
+    /// is copied out of a `Result` (on error it is left unspecified).
     #[cold] // once per build; out of line, its temporaries out of callers' frames
     #[inline(never)]
-    pub(super) fn healthy(
-        params: Parameters,
-        rotor: &'static RotorModel<H>,
-        mut layout: Layout,
-    ) -> Result<Self, BuildError> {
+    pub(super) fn make_healthy(&mut self, params: Parameters, mut layout: Layout) -> Result<(), BuildError> {
+        let rotor = self.rotor;
         let [w1, w2] = rotor.rayleigh_omega;
         let (alpha, beta) = reduced::rayleigh_coefficients(params.rayleigh_xi1, params.rayleigh_xi2, w1, w2);
         let pairs = Pairs { p: layout.nonlinear_pairs as usize, q: layout.pedestals.len() };
@@ -212,7 +210,7 @@ impl<const H: usize> Model<H> {
             supports,
             pedestal_base,
         };
-        let mut model = Self {
+        *self = Self {
             params,
             rotor,
             layout,
@@ -226,6 +224,7 @@ impl<const H: usize> Model<H> {
                 gyroscopic: [0.0; H],
             },
         };
+        let model = self;
         let mass = model.mass_inverse()?;
         for (a, column) in model.impact.mobility.iter_mut().enumerate().take(pairs.p) {
             *column = core::array::from_fn(|i| if i == a { 1.0 } else { 0.0 });
@@ -240,7 +239,7 @@ impl<const H: usize> Model<H> {
             model.impact.damping = damping;
             model.impact.gyroscopic = gyroscopic;
         }
-        Ok(model)
+        Ok(())
     }
 
     /// The layout the model was built with, whole.

@@ -53,11 +53,16 @@ impl<const H: usize> Position<H> {
 
 impl<const H: usize> Model<H> {
     /// Centres each casing once, on the healthy rotor's equilibrium (or
-    /// where the layout puts it), adds the faults, and returns the rotor at
-    /// rest in its static equilibrium at the initial speed.
+    /// where the layout puts it), adds the faults, and makes `state` the
+    /// rotor at rest in its static equilibrium at the initial speed (in
+    /// place: no state is copied out of a `Result`; on error `state` is
+    /// left unspecified).
     #[cold] // once per build; out of line, its temporaries out of callers' frames
     #[inline(never)]
-    pub(super) fn place_at_rest<const N: usize, const NL: usize>(&mut self) -> Result<State<N>, BuildError> {
+    pub(super) fn place_at_rest<const N: usize, const NL: usize>(
+        &mut self,
+        state: &mut State<N>,
+    ) -> Result<(), BuildError> {
         let params = self.params;
         let mut start = Position::ZERO;
         let mut centres = [[0.0; 2]; MAX_RUBS];
@@ -73,7 +78,7 @@ impl<const H: usize> Model<H> {
         }
         self.add_faults(&centres[..self.layout.rubs.len()]);
         let speed = params.initial_speed;
-        let mut state = State::at_rest(speed);
+        *state = State::at_rest(speed);
         // Start from the healthy equilibrium: the discs are then inside their casings.
         let u = self.static_equilibrium::<NL>(speed, start).ok_or(BuildError::NoEquilibrium(speed))?;
         state.kinematics.displacement = pairs::assemble(&u.shaft, &u.pedestals[..self.pairs.q], self.pairs);
@@ -82,7 +87,7 @@ impl<const H: usize> Model<H> {
             state.contact_force = site.rub.contact(site.position(&state.kinematics.displacement), 0.0).normal_force;
         }
         state.kinematics.acceleration = self.acceleration::<N, NL>(&state.kinematics, speed)?;
-        Ok(state)
+        Ok(())
     }
 
     /// Acceleration that satisfies the equations of motion at `k`, at
