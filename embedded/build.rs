@@ -89,7 +89,8 @@ fn paper(out: &std::path::Path) -> String {
      use rotorbed_core::reduced::{N_DOF, N_NONLINEAR, N_PAIRS};\n\
      use rotorbed_core::simulator::BuildError;\n\
      use rotorbed_core::{Parameters, Simulator};\n\
-     /// The rotor's name.\n\
+     /// The rotor's name (printed by an image's firmware only).\n\
+     #[allow(dead_code)]\n\
      pub const NAME: &str = \"paper\";\n\
      /// Shaft coordinate pairs, coordinates, nonlinear coordinates.\n\
      pub const H: usize = N_PAIRS;\n\
@@ -104,7 +105,7 @@ fn paper(out: &std::path::Path) -> String {
      Simulator::new_in(slot, params)\n}\n\
      /// Rebuilds it in place for `params`.\n\
      pub fn rebuild(sim: &mut Sim, params: Parameters) -> Result<(), BuildError> {\n    \
-     sim.rebuild(params)\n}\n"
+     sim.rebuild_paper(params)\n}\n"
         .to_string()
 }
 

@@ -382,11 +382,25 @@ fn build(sim: &mut Sim, run: &Run) {
     }
     #[cfg(not(rotorbed_image))]
     if let Some(bytes) = run.start {
-        match State::from_bytes(bytes) {
-            Ok(state) => sim.set_state(state),
-            Err(e) => fail(format_args!("{} start state: {:?}", run.name, e)),
-        }
+        set_start(sim, run.name, bytes);
     }
+}
+
+/// Continues `sim` from the state of `bytes`: out of line, so that the
+/// state's temporaries are not on the stack while a simulator is built.
+#[cfg(not(rotorbed_image))]
+#[inline(never)]
+fn set_start(sim: &mut Sim, name: &str, bytes: &[u8; STATE_BYTES]) {
+    match State::from_bytes(bytes) {
+        Ok(state) => sim.set_state(state),
+        Err(e) => fail(format_args!("{name} start state: {e:?}")),
+    }
+}
+
+/// Whether `sim`'s state is `bytes` (out of line, as [`set_start`]).
+#[inline(never)]
+fn state_is(sim: &Sim, bytes: &[u8; STATE_BYTES]) -> bool {
+    &state_bytes(&sim.state()) == bytes
 }
 
 fn hex_line(line: &mut Line, tag: &str, name: &str, bytes: &[u8]) {
@@ -435,7 +449,7 @@ fn timed_pass(sim: &mut Sim, run: &Run, h: f64, printed: &[u8; STATE_BYTES], lin
         step(sim, run, k, h);
     }
     let t3 = ticks();
-    if &state_bytes(&sim.state()) != printed {
+    if !state_is(sim, printed) {
         fail(format_args!("{}: the timed pass ended in another state than the printed one", run.name));
     }
     line.word("ticks").word(run.name).num(t1 - t0).num(t2 - t1).num(t3 - t2).send();
