@@ -24,7 +24,7 @@
 use std::fmt::Write as _;
 use std::{env, fs, path::PathBuf, process};
 
-use rotorbed_core::image::{Image, Writer};
+use rotorbed_core::image::{Image, ImageError, Writer};
 use rotorbed_core::layout::{BearingLaw, Capacities, CasingCentre, Layout};
 use rotorbed_core::params::{BOOLEAN_PARAMETERS, REAL_PARAMETERS};
 use rotorbed_core::{cases, Parameters, RotorModel, Simulator};
@@ -50,7 +50,17 @@ fn main() {
                 process::exit(1)
             };
             let bytes = fs::read(&path).unwrap_or_else(|e| fail(&format_args!("cannot read it: {e}")));
-            let image = Image::decode(&bytes).unwrap_or_else(|e| fail(&e));
+            // This script's core has the firmware's capacities (a feature
+            // `rotorbed-core/compact` turns on the build dependency's too):
+            // an image of a larger rotor fails to decode, naming the list.
+            let compact = env::var_os("CARGO_FEATURE_COMPACT").is_some();
+            let image = Image::decode(&bytes).unwrap_or_else(|e| match e {
+                ImageError::Capacity(list) if compact => fail(&format_args!(
+                    "the rotor has more {list} than the firmware's feature `compact` (the paper rotor's \
+                     capacities) has room for: build with `--no-default-features` for the core's full ones"
+                )),
+                e => fail(&e),
+            });
             let mut shaft = Vec::new();
             let discs = image.shaft_numbers(&mut |v| shaft.push(v)).unwrap_or_else(|e| fail(&e));
             if is_paper(&image, &shaft) {
@@ -59,7 +69,6 @@ fn main() {
             } else {
                 // The firmware's lists: this package's feature `compact`
                 // builds the core with the paper rotor's capacities.
-                let compact = env::var_os("CARGO_FEATURE_COMPACT").is_some();
                 let room = if compact { Capacities::COMPACT } else { Capacities::FULL };
                 if let Err(o) = image.layout.fits(&room) {
                     let remedy = if compact {

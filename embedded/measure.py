@@ -7,6 +7,7 @@ Cortex-M4F (mps2-an386) and the Cortex-M7 with FPv5-D16 (mps2-an500).
     python3 embedded/measure.py --json   # one JSON object (below), nothing else on stdout
     python3 embedded/measure.py --rotor rotors/overhung.toml   # another rotor
     python3 embedded/measure.py --image model.img              # a model image
+    python3 embedded/measure.py --rotor FILE --m7-opt-level s  # the M7 build at another opt-level
 
 Without --rotor or --image: the core's paper rotor. With --rotor FILE the
 harness writes the rotor's model image at its own sizes (`cargo run
@@ -100,7 +101,7 @@ def build_firmware(build, image, say):
     return "compact"
 
 
-def measure(say, image=None):
+def measure(say, image=None, m7_opt=None):
     size_tool = shutil.which("arm-none-eabi-size") or shutil.which("llvm-size")
     with open(os.path.join(HERE, "memory.x")) as f:
         ram_budget = int(re.search(r"RAM\s*:.*LENGTH\s*=\s*(\d+)K", f.read()).group(1)) * 1024
@@ -108,6 +109,10 @@ def measure(say, image=None):
     for key, name, machine, cpu, profile, tdir, extra in VARIANTS:
         say(f"== {name} on QEMU {machine}")
         build = ["cargo", "build", "--profile", profile, "--target-dir", tdir] + extra
+        if key == "m7" and m7_opt:
+            # (A rotor whose M7 firmware at opt-level 2 outgrows the flash.)
+            level = m7_opt if m7_opt.isdigit() else f'"{m7_opt}"'
+            build += ["--config", f"profile.m7.opt-level={level}"]
         prefix = ["ROTORBED_IMAGE=" + image] if image else []
         say("  $ " + " ".join(["cd", "embedded", "&&"] + prefix + [a if '"' not in a else f"'{a}'" for a in build]))
         result["capacities"] = build_firmware(build, image, say)
@@ -180,8 +185,16 @@ def main():
             if i + 1 >= len(args):
                 sys.exit(f"{flag} needs a file")
             image = args[i + 1] if flag == "--image" else write_image(args[i + 1], say)
+    m7_opt = None
+    if "--m7-opt-level" in args:
+        i = args.index("--m7-opt-level")
+        if i + 1 >= len(args) or args[i + 1] not in ("0", "1", "2", "3", "s", "z"):
+            sys.exit("--m7-opt-level needs 0, 1, 2, 3, s or z")
+        m7_opt = args[i + 1]
     image = os.path.abspath(image) if image else None
-    result = measure(say, image)
+    result = measure(say, image, m7_opt)
+    if m7_opt:
+        result["m7_opt_level"] = m7_opt
     result.setdefault("rotor", "paper")
     if quiet:
         print(json.dumps(result, indent=1))
