@@ -1,7 +1,7 @@
 //! `rotorbed`: the faulted-rotor test bed from the shell.
 
 use clap::{Parser, Subcommand};
-use rotorbed::cli::{campbell, fmu, modes, rotor, runup, simulate, sweep, validate};
+use rotorbed::cli::{campbell, fmu, import_ross, modes, rotor, runup, simulate, sweep, validate};
 
 /// A dual-disc flexible rotor on two short journal bearings, with pedestal
 /// looseness and disc-casing rub: natural frequencies, Campbell diagram,
@@ -36,6 +36,9 @@ enum Command {
     Rotor(rotor::Args),
     /// Writes the Co-Simulation FMU (FMI 2.0 or 3.0) of a rotor file.
     Fmu(fmu::Args),
+    /// Writes the rotor file of a rotor ROSS saved (ross-rotordynamics'
+    /// Rotor.save), with ROSS's node numbers and tags.
+    ImportRoss(import_ross::Args),
 }
 
 fn main() {
@@ -49,6 +52,7 @@ fn main() {
         Command::Validate(a) => validate::run(a),
         Command::Rotor(a) => rotor::run(a),
         Command::Fmu(a) => fmu::run(a),
+        Command::ImportRoss(a) => import_ross::run(a),
     };
     if let Err(e) = result {
         eprintln!("rotorbed: {e}");

@@ -17,6 +17,7 @@ mod draw;
 mod error;
 mod parse;
 mod read;
+pub mod ross;
 
 use std::path::Path;
 
@@ -87,10 +88,85 @@ pub struct Coefficients {
 }
 
 /// How a bearing's coefficients vary between the speeds of its table.
+///
+/// The core, stepping in time, interpolates every table linearly between
+/// its speeds and holds its ends ([`Interpolation::Linear`]); the linear
+/// models (`modes`, `campbell`, `validate`) follow the table's own rule.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Interpolation {
     /// Linear between the speeds, held beyond the ends.
     Linear,
+    /// ROSS's `interpolation = "linear"`: linear between the speeds and
+    /// extrapolated beyond the ends (scipy's `interp1d`, `fill_value =
+    /// "extrapolate"`).
+    RossLinear,
+    /// ROSS's `interpolation = "pchip"`: the monotone cubic (scipy's
+    /// `PchipInterpolator`) between the speeds of three or more, continued
+    /// beyond the ends along its end slopes; two speeds as
+    /// [`Interpolation::RossLinear`].
+    RossPchip,
+}
+
+/// `y(x)` by the rule `rule` through the points `(xs, ys)` (`xs`
+/// ascending, two or more).
+fn interpolate(rule: Interpolation, xs: &[f64], ys: &[f64], x: f64) -> f64 {
+    let n = xs.len();
+    let k = xs.windows(2).position(|w| x <= w[1]).unwrap_or(n - 2);
+    let (h, d) = (xs[k + 1] - xs[k], (ys[k + 1] - ys[k]) / (xs[k + 1] - xs[k]));
+    match rule {
+        Interpolation::Linear => {
+            let x = x.clamp(xs[0], xs[n - 1]);
+            ys[k] + (x - xs[k]) * d
+        }
+        Interpolation::RossLinear => ys[k] + (x - xs[k]) * d,
+        Interpolation::RossPchip if n == 2 => ys[k] + (x - xs[k]) * d,
+        Interpolation::RossPchip => {
+            let slopes = pchip_slopes(xs, ys);
+            if x < xs[0] {
+                return ys[0] + (x - xs[0]) * slopes[0];
+            }
+            if x > xs[n - 1] {
+                return ys[n - 1] + (x - xs[n - 1]) * slopes[n - 1];
+            }
+            // The cubic Hermite of the interval.
+            let t = (x - xs[k]) / h;
+            let (h00, h10) = ((1.0 + 2.0 * t) * (1.0 - t) * (1.0 - t), t * (1.0 - t) * (1.0 - t));
+            let (h01, h11) = (t * t * (3.0 - 2.0 * t), t * t * (t - 1.0));
+            h00 * ys[k] + h10 * h * slopes[k] + h01 * ys[k + 1] + h11 * h * slopes[k + 1]
+        }
+    }
+}
+
+/// The derivatives of the monotone cubic through `(xs, ys)` at its points,
+/// as scipy's `PchipInterpolator` takes them (Fritsch–Butland: zero where
+/// the secant slopes change sign or one is zero, else their weighted
+/// harmonic mean; the ends by the three-point formula, bounded).
+fn pchip_slopes(xs: &[f64], ys: &[f64]) -> Vec<f64> {
+    let n = xs.len();
+    let h: Vec<f64> = xs.windows(2).map(|w| w[1] - w[0]).collect();
+    let m: Vec<f64> = (0..n - 1).map(|k| (ys[k + 1] - ys[k]) / h[k]).collect();
+    let mut d = vec![0.0; n];
+    for k in 1..n - 1 {
+        if m[k - 1] * m[k] > 0.0 {
+            let (w1, w2) = (2.0 * h[k] + h[k - 1], h[k] + 2.0 * h[k - 1]);
+            d[k] = (w1 + w2) / (w1 / m[k - 1] + w2 / m[k]);
+        }
+    }
+    // (numpy's sign: 0 for 0)
+    let sign = |x: f64| if x > 0.0 { 1 } else if x < 0.0 { -1 } else { 0 };
+    let edge = |h0: f64, h1: f64, m0: f64, m1: f64| {
+        let d = ((2.0 * h0 + h1) * m0 - h0 * m1) / (h0 + h1);
+        if sign(d) != sign(m0) {
+            0.0
+        } else if sign(m0) != sign(m1) && d.abs() > 3.0 * m0.abs() {
+            3.0 * m0
+        } else {
+            d
+        }
+    };
+    d[0] = edge(h[0], h[1], m[0], m[1]);
+    d[n - 1] = edge(h[n - 2], h[n - 3], m[n - 2], m[n - 3]);
+    d
 }
 
 /// What a bearing's film or support does.
@@ -112,21 +188,37 @@ impl BearingLaw {
     /// between the table's speeds, the end values held beyond them.
     /// `None` for a film (its coefficients come from linearising it).
     pub fn coefficients_at(&self, speed: f64) -> Option<Coefficients> {
-        let BearingLaw::Linear { table, .. } = self else { return None };
+        let BearingLaw::Linear { table, interpolation } = self else { return None };
         let (first, last) = (table[0], table[table.len() - 1]);
-        if speed <= first.speed {
-            return Some(Coefficients { speed, ..first });
+        if *interpolation == Interpolation::Linear || table.len() == 1 {
+            if speed <= first.speed {
+                return Some(Coefficients { speed, ..first });
+            }
+            if speed >= last.speed {
+                return Some(Coefficients { speed, ..last });
+            }
+            let k = table.windows(2).position(|w| speed <= w[1].speed).expect("speed within the table");
+            let (a, b) = (table[k], table[k + 1]);
+            let t = (speed - a.speed) / (b.speed - a.speed);
+            let mix = |x: [[f64; 2]; 2], y: [[f64; 2]; 2]| {
+                std::array::from_fn(|i| std::array::from_fn(|j| x[i][j] + t * (y[i][j] - x[i][j])))
+            };
+            return Some(Coefficients {
+                speed,
+                stiffness: mix(a.stiffness, b.stiffness),
+                damping: mix(a.damping, b.damping),
+            });
         }
-        if speed >= last.speed {
-            return Some(Coefficients { speed, ..last });
-        }
-        let k = table.windows(2).position(|w| speed <= w[1].speed).expect("speed within the table");
-        let (a, b) = (table[k], table[k + 1]);
-        let t = (speed - a.speed) / (b.speed - a.speed);
-        let mix = |x: [[f64; 2]; 2], y: [[f64; 2]; 2]| {
-            std::array::from_fn(|i| std::array::from_fn(|j| x[i][j] + t * (y[i][j] - x[i][j])))
+        let xs: Vec<f64> = table.iter().map(|c| c.speed).collect();
+        let at = |of: fn(&Coefficients, usize, usize) -> f64, i: usize, j: usize| {
+            let ys: Vec<f64> = table.iter().map(|c| of(c, i, j)).collect();
+            interpolate(*interpolation, &xs, &ys, speed)
         };
-        Some(Coefficients { speed, stiffness: mix(a.stiffness, b.stiffness), damping: mix(a.damping, b.damping) })
+        Some(Coefficients {
+            speed,
+            stiffness: std::array::from_fn(|i| std::array::from_fn(|j| at(|c, i, j| c.stiffness[i][j], i, j))),
+            damping: std::array::from_fn(|i| std::array::from_fn(|j| at(|c, i, j| c.damping[i][j], i, j))),
+        })
     }
 }
 
@@ -313,7 +405,20 @@ impl Rotor {
             field: None,
             message: format!("cannot be read: {e}"),
         })?;
+        if ross::is_ross(&text) {
+            let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+            return Self::from_ross(&text, &name, &stem);
+        }
         Self::from_toml(&text, &name)
+    }
+
+    /// Reads a rotor ROSS saved (`Rotor.save`; [`ross`]) as the rotor file
+    /// its import writes; `file` names it in errors, `stem` is the rotor's
+    /// name.
+    pub fn from_ross(text: &str, file: &str, stem: &str) -> Result<Self, RotorFileError> {
+        let name = ross::identifier(stem, "rotor");
+        let imported = ross::rotor_file(text, file, &name)?;
+        Self::from_toml(&imported, &format!("{file} (imported from ROSS)"))
     }
 
     /// Reads and checks a rotor file's text; `file` names it in errors.

@@ -421,7 +421,8 @@ fn pedestal(s: &Section, i: usize) -> Result<Pedestal, RotorFileError> {
 }
 
 const FILM_FIELDS: &[&str] = &["length", "diameter", "clearance", "viscosity", "wall_stiffness"];
-const LINEAR_FIELDS: &[&str] = &["speed", "speed_rpm", "kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy"];
+const LINEAR_FIELDS: &[&str] =
+    &["speed", "speed_rpm", "interpolation", "kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy"];
 
 /// The fields of every `[[bearing]]`, beside those of its film or linear law.
 const BEARING_FIELDS: &[&str] = &["name", "node", "type", "pedestal"];
@@ -517,7 +518,15 @@ fn linear(s: &Section) -> Result<BearingLaw, RotorFileError> {
             damping: [[cc[0][i], cc[1][i]], [cc[2][i], cc[3][i]]],
         })
         .collect();
-    Ok(BearingLaw::Linear { table, interpolation: Interpolation::Linear })
+    let interpolation = match s.opt_choice("interpolation", &["linear", "ross_linear", "ross_pchip"])? {
+        Some(_) if n == 1 => {
+            return Err(s.error(Some("interpolation"), "is for a table against `speed`: these coefficients are constant"))
+        }
+        None | Some("linear") => Interpolation::Linear,
+        Some("ross_linear") => Interpolation::RossLinear,
+        Some(_) => Interpolation::RossPchip,
+    };
+    Ok(BearingLaw::Linear { table, interpolation })
 }
 
 /// The fields of a `[[rub]]` (a compliant or rigid casing, centred or not).

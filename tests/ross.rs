@@ -1,0 +1,245 @@
+//! Rotors ROSS saved (`tests/fixtures/ross/`, made by `scripts/ross-fixtures`
+//! with ross-rotordynamics 3.1.0; the suite needs no ROSS): read wherever a
+//! rotor file is, their modes against ROSS's `run_modal`, the bearing
+//! coefficients against ROSS's own evaluation of its tables, and the
+//! elements rotorbed does not model refused by name.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use rotorbed::linear_model::{LinearModel, Order};
+use rotorbed::rotor::{Interpolation, Rotor};
+use rotorbed_core::params::RPM;
+use serde_json::Value;
+
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/ross").join(name)
+}
+
+fn json(name: &str) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(fixture(name)).unwrap()).unwrap()
+}
+
+/// `rotorbed modes --rotor FILE --model M --speed-rpm N --json`: each mode's
+/// damped frequency (rad/s) and damping ratio.
+fn modes(file: &Path, model: &str, speed: f64) -> Vec<(f64, f64)> {
+    let out = Command::new(env!("CARGO_BIN_EXE_rotorbed"))
+        .args(["modes", "--rotor", file.to_str().unwrap(), "--model", model, "--json", "--max-hz", "5000"])
+        .args(["--speed-rpm", &format!("{:?}", speed / RPM)])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    v["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| (2.0 * std::f64::consts::PI * m["frequency_hz"].as_f64().unwrap(), m["damping_ratio"].as_f64().unwrap()))
+        .collect()
+}
+
+fn log_decrement(zeta: f64) -> f64 {
+    2.0 * std::f64::consts::PI * zeta / (1.0 - zeta * zeta).sqrt()
+}
+
+/// The worst relative frequency and log-decrement misses of rotorbed's
+/// modes against ROSS's first eight oscillating lateral ones (damping ratio
+/// below 0.5, as `rotorbed modes` lists them), in order of frequency, at
+/// each speed of the fixture, up to `max` rad/s: (frequency, log decrement
+/// miss over its tolerance max(5 %, 0.01)).
+fn agreement(name: &str, model: &str, max: f64) -> (f64, f64) {
+    let modal = json(&format!("{name}.modal.json"));
+    let (mut worst_f, mut worst_d) = (0.0f64, 0.0f64);
+    for s in modal["speeds"].as_array().unwrap() {
+        let speed = s["speed"].as_f64().unwrap();
+        let ours = modes(&fixture(&format!("{name}.toml")), model, speed);
+        let theirs = s["lateral_modes"].as_array().unwrap().iter().filter(|m| m["damping_ratio"].as_f64().unwrap() < 0.5);
+        for (m, near) in theirs.take(8).zip(&ours) {
+            let (wd, ld) = (m["wd"].as_f64().unwrap(), m["log_dec"].as_f64().unwrap());
+            if wd > max {
+                continue;
+            }
+            worst_f = worst_f.max((near.0 - wd).abs() / wd);
+            worst_d = worst_d.max((log_decrement(near.1) - ld).abs() / (0.05 * ld.abs()).max(0.01));
+        }
+    }
+    eprintln!("{name}, {model}: frequencies within {:.3} %, log decrements within {worst_d:.2} of their tolerance", 100.0 * worst_f);
+    (worst_f, worst_d)
+}
+
+/// ROSS's `rotor_example()` and `rotor_example_with_damping()` (33
+/// elements, Rayleigh α and β): the full-order model's first eight damped
+/// frequencies within 0.5 % of ROSS's at 0, 500 and 1000 rad/s and its log
+/// decrements within 5 % or 0.01; the reduced model's within 1 % up to the
+/// frequency it resolves.
+#[test]
+fn the_ross_examples_modes_are_rosss() {
+    for name in ["rotor_example", "rotor_example_with_damping"] {
+        let (f, d) = agreement(name, "full", f64::INFINITY);
+        assert!(f < 0.005 && d <= 1.0, "{name}, full: frequencies off by {:.3} %, log decrements by {d} of the tolerance", 100.0 * f);
+        let rotor = Rotor::from_file(&fixture(&format!("{name}.toml"))).unwrap();
+        let reduced = LinearModel::new(&rotor, Order::Reduced);
+        let resolved = 2.0 * std::f64::consts::PI * reduced.resolved_hz().expect("a reduced model resolves");
+        let (f, d) = agreement(name, "reduced", resolved);
+        assert!(f < 0.01 && d <= 1.0, "{name}, reduced: {:.3} %, {d}", 100.0 * f);
+    }
+}
+
+/// A rotor of tapered and hollow elements on three bearings, two with
+/// speed-dependent cross-coupled coefficients (pchip and linear): within
+/// 1 % of ROSS, rotorbed's frequencies 0.25–0.71 % below (the tapered and
+/// hollow elements are formulated differently: rotorbed's tapered stiffness
+/// is exact by flexibility, ROSS's is Genta–Gugliotta's conical element).
+#[test]
+fn a_tapered_hollow_rotor_on_speed_dependent_bearings_is_within_one_percent_of_ross() {
+    let (f, d) = agreement("tapered_three_bearing", "full", f64::INFINITY);
+    assert!(f < 0.01 && d <= 1.0, "frequencies off by {:.3} %, log decrements by {d} of the tolerance", 100.0 * f);
+}
+
+/// The imported bearings' coefficients, at every speed ROSS evaluated them
+/// (`bearing.K(speed)`, `bearing.C(speed)` in the fixture's info file:
+/// inside the tables, between their points and beyond both ends), are
+/// ROSS's to 1e-9: its pchip and linear rules, extrapolation included.
+#[test]
+fn bearing_coefficients_follow_rosss_rule_between_and_beyond_the_table() {
+    let rotor = Rotor::from_file(&fixture("tapered_three_bearing.toml")).unwrap();
+    let info = json("tapered_three_bearing.info.json");
+    let mut checked = 0;
+    for (b, ross) in rotor.bearings.iter().zip(info["bearing_elements"].as_array().unwrap()) {
+        for row in ross["evaluated"]["rows"].as_array().unwrap() {
+            let speed = row["speed"].as_f64().unwrap();
+            let c = b.law.coefficients_at(speed).unwrap();
+            let ours = [c.stiffness, c.damping];
+            for (m, prefix) in ["k", "c"].iter().enumerate() {
+                for (i, a) in ["x", "y"].iter().enumerate() {
+                    for (j, bb) in ["x", "y"].iter().enumerate() {
+                        let want = row[format!("{prefix}{a}{bb}")].as_f64().unwrap();
+                        let got = ours[m][i][j];
+                        assert!(
+                            (got - want).abs() <= 1e-9 * want.abs().max(1.0),
+                            "{} at {speed} rad/s: {prefix}{a}{bb} = {got}, ROSS {want}",
+                            b.name
+                        );
+                        checked += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert!(checked >= 100, "{checked}");
+    let rules: Vec<_> = rotor
+        .bearings
+        .iter()
+        .filter_map(|b| match &b.law {
+            rotorbed::rotor::BearingLaw::Linear { interpolation, .. } => Some(*interpolation),
+            _ => None,
+        })
+        .collect();
+    assert!(rules.contains(&Interpolation::RossPchip) && rules.contains(&Interpolation::RossLinear), "{rules:?}");
+}
+
+/// `import-ross` writes the rotor file `--rotor` reads for the ROSS file:
+/// the same rotor, and a file that reads by itself.
+#[test]
+fn import_ross_writes_the_rotor_that_runs() {
+    let dir = std::env::temp_dir().join(format!("rotorbed-ross-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("rotor_example.toml");
+    let o = Command::new(env!("CARGO_BIN_EXE_rotorbed"))
+        .args(["import-ross", fixture("rotor_example.toml").to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let imported = Rotor::from_file(&out).unwrap();
+    let direct = Rotor::from_file(&fixture("rotor_example.toml")).unwrap();
+    assert_eq!(imported.elements, direct.elements);
+    assert_eq!(imported.discs, direct.discs);
+    assert_eq!(imported.bearings, direct.bearings);
+    assert_eq!(imported.first_node, 0);
+    assert_eq!(imported.probes.len(), 4);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A minimal rotor ROSS saves: two elements, bearings at the ends.
+const SMALL: &str = r#"
+ross_version = "3.1.0"
+
+[parameters]
+alpha = 0.0
+beta = 0.0
+
+["ShaftElement_Shaft Element 0"]
+L = 0.25
+idl = 0.0
+odl = 0.05
+idr = 0.0
+odr = 0.05
+n = 0
+shear_effects = true
+rotary_inertia = true
+gyroscopic = true
+shear_method_calc = "cowper"
+tag = "Shaft Element 0"
+alpha = 0.0
+beta = 0.0
+
+["ShaftElement_Shaft Element 1"]
+L = 0.25
+idl = 0.0
+odl = 0.05
+idr = 0.0
+odr = 0.05
+n = 1
+tag = "Shaft Element 1"
+
+["BearingElement_Bearing 0"]
+n = 0
+kxx = [1e6]
+kyy = [1e6]
+cxx = [0.0]
+tag = "Bearing 0"
+
+["BearingElement_Bearing 1"]
+n = 2
+kxx = [1e6]
+kyy = [1e6]
+tag = "Bearing 1"
+
+["ShaftElement_Shaft Element 0".material]
+name = "Steel"
+rho = 7810.0
+E = 211e9
+G_s = 81.2e9
+
+["ShaftElement_Shaft Element 1".material]
+name = "Steel"
+rho = 7810.0
+E = 211e9
+G_s = 81.2e9
+"#;
+
+fn refused(change: impl Fn(&str) -> String, table: &str, needle: &str) {
+    let text = change(SMALL);
+    let e = Rotor::from_ross(&text, "r.toml", "r").unwrap_err().to_string();
+    assert!(e.contains(table) && e.contains(needle), "expected [{table}] and `{needle}` in: {e}");
+    assert!(e.starts_with("r.toml:") && e.lines().count() == 1, "{e}");
+}
+
+/// What rotorbed does not model is refused naming the table (and the
+/// field) and what to use instead, never dropped.
+#[test]
+fn what_rotorbed_does_not_model_is_refused_by_name() {
+    assert!(Rotor::from_ross(SMALL, "r.toml", "r").is_ok());
+    let add = |extra: &'static str| move |t: &str| format!("{t}\n{extra}");
+    refused(add("[\"PointMass_Support\"]\nn = 3\nm = 2.0\n"), "PointMass_Support", "pedestal");
+    refused(add("[\"MagneticBearingElement_MB\"]\nn = 1\n"), "MagneticBearingElement_MB", "linearised");
+    refused(add("[\"CouplingElement_C\"]\nn = 1\n"), "CouplingElement_C", "coupling");
+    refused(add("[\"Gizmo_1\"]\nn = 1\n"), "Gizmo_1", "does not model");
+    refused(|t| t.replace("tag = \"Bearing 1\"", "tag = \"Bearing 1\"\nn_link = 3"), "BearingElement_Bearing 1", "n_link");
+    refused(|t| t.replace("kyy = [1e6]\ntag = \"Bearing 1\"", "kyy = [1e6]\nmxx = [2.0]\ntag = \"Bearing 1\""), "Bearing 1", "mass coefficient");
+    refused(|t| t.replacen("alpha = 0.0\nbeta = 0.0\n\n[\"Shaft", "alpha = 0.0\nbeta = 0.0\n\n[\"Shaft", 1).replacen("tag = \"Shaft Element 0\"\nalpha = 0.0", "tag = \"Shaft Element 0\"\nalpha = 3.0", 1), "Shaft Element 0", "own damping");
+    refused(|t| t.replacen("shear_effects = true", "shear_effects = false", 1), "Shaft Element 0", "shear");
+    refused(|t| t.replacen("n = 1\ntag = \"Shaft Element 1\"", "n = 0\ntag = \"Shaft Element 1\"", 1), "Shaft Element 1", "layers");
+    refused(|t| t.replacen("tag = \"Bearing 0\"", "tag = \"Bearing 0\"\nfrobnicate = 1", 1), "Bearing 0", "frobnicate");
+    refused(|t| t.replacen("shear_method_calc = \"cowper\"", "shear_method_calc = \"hutchinson\"", 1), "Shaft Element 0", "Cowper");
+}
