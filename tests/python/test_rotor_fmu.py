@@ -261,3 +261,23 @@ def test_instantiation_without_the_image_is_refused_with_why(fmus, tmp_path):
             s.instantiate(callbacks=cb)
         assert any(expected in m for m in log), (damage, log)
         shutil.rmtree(d, ignore_errors=True)
+
+
+def test_the_fmu_of_a_rotor_ross_saved_validates_and_runs(tmp_path):
+    """`rotorbed fmu --rotor` on the file ROSS's `Rotor.save` wrote for its
+    `rotor_example()` (tests/fixtures/ross): fmpy validates it and runs it
+    at 3000 rpm; its outputs are the probes the import puts at the discs
+    and bearings, finite, and with no unbalance in the file the disc
+    hangs at its static sag on the bearings."""
+    fmu = tmp_path / "ross.fmu"
+    subprocess.run([str(ROTORBED), "fmu", "--rotor", str(ROOT / "tests" / "fixtures" / "ross" / "rotor_example.toml"),
+                    "--out", str(fmu)], check=True, capture_output=True)
+    assert validate_fmu(str(fmu)) == []
+    md = read_model_description(str(fmu))
+    names = [v.name for v in md.modelVariables if v.causality == "output"]
+    assert {"Disk_0.x", "Disk_1.y", "Bearing_0.x", "Bearing_1.y"} <= set(names), names
+    res = simulate_fmu(str(fmu), stop_time=0.1, output_interval=1e-3, start_values={"speed": 3000 * RPM})
+    for n in names:
+        assert np.all(np.isfinite(np.asarray(res[n], dtype=float))), n
+    # The weight on 1e6 N/m bearings: a sag of the order of 88 kg g / 2e6 N/m.
+    assert -2e-3 < float(res["Disk_0.y"][-1]) < -1e-4
