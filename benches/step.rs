@@ -84,7 +84,7 @@ fn run_up(step: &mut dyn FnMut(&mut Simulator, f64, f64)) -> f64 {
     for k in 1..=samples {
         let t = k as f64 / rate;
         step(&mut sim, 1.0 / rate, top * t / duration);
-        sum += sim.outputs().disk2_x;
+        sum += sim.outputs().disc2_x;
     }
     sum
 }

@@ -31,7 +31,7 @@ RPM = np.pi / 30.0
 PLUGIN = "rotorbed-fmu"
 
 #: Signals whose orders are taken, and the orders (multiples of the speed).
-SIGNALS = ("disk2.x", "disk2.y", "pedestal.y")
+SIGNALS = ("disc2.x", "disc2.y", "pedestal.y")
 ORDERS = ((0.5, "half"), (1.0, "1x"), (2.0, "2x"))
 CASE_COLUMNS = ("speed_rpm", "unbalance", "rub_clearance")
 FEATURE_COLUMNS = tuple(f"{s}.{o}" for s in SIGNALS for _, o in ORDERS) + ("rub.contact_fraction",

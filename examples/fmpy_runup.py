@@ -33,7 +33,7 @@ def run(fmu, duration, dwell, top, h):
     point the speed of the ramp 0 -> top over `duration` and its slope."""
     md = read_model_description(fmu)
     vr = {v.name: v.valueReference for v in md.modelVariables}
-    names = ["disk2.x", "disk2.y", "rub.normal_force"]
+    names = ["disc2.x", "disc2.y", "rub.normal_force"]
     slave = FMU2Slave(guid=md.guid, unzipDirectory=extract(fmu), modelIdentifier=md.coSimulation.modelIdentifier,
                       instanceName="runup")
     slave.instantiate()
@@ -71,7 +71,7 @@ def main():
     out.mkdir(parents=True, exist_ok=True)
 
     res = run(a.fmu, a.duration, a.dwell, a.top * RPM, a.interval)
-    t, w, x, y = res["time"], res["speed"], res["disk2.x"], res["disk2.y"]
+    t, w, x, y = res["time"], res["speed"], res["disc2.x"], res["disc2.y"]
     print(f"{len(t)} points, max rub force {res['rub.normal_force'].max():.3g} N, "
           f"in contact {100 * res['rub.contact'].mean():.1f} % of the time")
 

@@ -46,10 +46,10 @@ fn simulate_writes_the_csv_and_the_pictures() {
     for name in [
         "time_s",
         "speed_rpm",
-        "disk1_x_m",
-        "disk1_y_m",
-        "disk2_x_m",
-        "disk2_y_m",
+        "disc1_x_m",
+        "disc1_y_m",
+        "disc2_x_m",
+        "disc2_y_m",
         "journal_left_x_m",
         "journal_left_y_m",
         "journal_right_x_m",
@@ -70,7 +70,7 @@ fn simulate_writes_the_csv_and_the_pictures() {
     assert!((rows[0][0] - (2.0 + 1.0 / 3200.0)).abs() < 1e-6, "first sample at {}", rows[0][0]);
     assert!((rows[6399][0] - 4.0).abs() < 1e-6);
     assert!(rows.iter().all(|r| r[1] == 4500.0));
-    for loc in ["disk2", "journal_right"] {
+    for loc in ["disc2", "journal_right"] {
         for kind in ["waveform", "orbit", "spectrum", "poincare"] {
             assert_png(&dir.join(format!("{loc}_{kind}.png")));
         }
@@ -105,28 +105,28 @@ fn sweep_writes_the_waterfalls_and_the_peaks() {
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     for name in
-        ["speed_rpm", "disk2_y_half_x_m", "disk2_y_1x_m", "disk2_y_2x_m", "disk2_period_count", "journal_right_x_1x_m"]
+        ["speed_rpm", "disc2_y_half_x_m", "disc2_y_1x_m", "disc2_y_2x_m", "disc2_period_count", "journal_right_x_1x_m"]
     {
         assert!(header.contains(&name), "no column {name} in {header:?}");
     }
     let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect()).collect();
     assert_eq!(rows.iter().map(|r| r[0]).collect::<Vec<_>>(), [500.0, 750.0, 1000.0]);
     // The healthy rotor this slow is periodic (period 1) at disc 2.
-    let period = header.iter().position(|h| *h == "disk2_period").unwrap();
+    let period = header.iter().position(|h| *h == "disc2_period").unwrap();
     assert!(rows.iter().all(|r| r[period] == 1.0), "{rows:?}");
-    let one_x = header.iter().position(|h| *h == "disk2_y_1x_m").unwrap();
-    let half_x = header.iter().position(|h| *h == "disk2_y_half_x_m").unwrap();
+    let one_x = header.iter().position(|h| *h == "disc2_y_1x_m").unwrap();
+    let half_x = header.iter().position(|h| *h == "disc2_y_half_x_m").unwrap();
     for r in &rows {
         // Healthy rotor well below its first critical speed: unbalance
         // response at 1X, little at ½X.
         assert!(r[one_x] > 1e-6 && r[half_x] < 0.1 * r[one_x], "{r:?}");
     }
     for name in [
-        "disk2_x_waterfall",
-        "disk2_y_waterfall",
+        "disc2_x_waterfall",
+        "disc2_y_waterfall",
         "journal_right_x_waterfall",
         "journal_right_y_waterfall",
-        "disk2_peaks",
+        "disc2_peaks",
         "journal_right_peaks",
         "bifurcation",
     ] {
@@ -134,13 +134,13 @@ fn sweep_writes_the_waterfalls_and_the_peaks() {
     }
     // One once-per-revolution sample of disc 2 a revolution recorded.
     let bif = std::fs::read_to_string(dir.join("bifurcation.csv")).unwrap();
-    let revs = header.iter().position(|h| *h == "disk2_revolutions").unwrap();
+    let revs = header.iter().position(|h| *h == "disc2_revolutions").unwrap();
     assert_eq!(bif.lines().count() - 1, rows.iter().map(|r| r[revs] as usize).sum::<usize>());
-    assert!(bif.starts_with("speed_rpm,disk2_x_m,disk2_y_m\n"));
+    assert!(bif.starts_with("speed_rpm,disc2_x_m,disc2_y_m\n"));
     // Bands of all four signals; the printed table is the right journal's y.
     let bands = std::fs::read_to_string(dir.join("bands.csv")).unwrap();
     assert!(bands.starts_with("signal,from_rpm,to_rpm,speeds,components,fn1_min_hz,fn1_max_hz\n"));
-    for signal in ["disk2_x", "disk2_y", "journal_right_x", "journal_right_y"] {
+    for signal in ["disc2_x", "disc2_y", "journal_right_x", "journal_right_y"] {
         let speeds: usize = bands
             .lines()
             .filter(|l| l.starts_with(&format!("{signal},")))
@@ -172,17 +172,17 @@ fn assert_runup_outputs(dir: &Path, samples: usize, to_rpm: f64) {
     let mid = &rows[samples / 2 - 1];
     assert!((mid[1] - to_rpm / 2.0).abs() < 1e-6 * to_rpm, "{}", mid[1]);
     for name in [
-        "disk2_x_waterfall",
-        "disk2_y_waterfall",
+        "disc2_x_waterfall",
+        "disc2_y_waterfall",
         "journal_right_x_waterfall",
         "journal_right_y_waterfall",
-        "disk2_tracks",
+        "disc2_tracks",
         "journal_right_tracks",
     ] {
         assert_png(&dir.join(format!("{name}.png")));
     }
     let tracks = std::fs::read_to_string(dir.join("tracks.csv")).unwrap();
-    assert!(tracks.starts_with("time_s,speed_rpm,disk2_x_half_x_m,disk2_x_1x_m,disk2_x_2x_m,"));
+    assert!(tracks.starts_with("time_s,speed_rpm,disc2_x_half_x_m,disc2_x_1x_m,disc2_x_2x_m,"));
     assert!(tracks.lines().count() > 5);
     assert!(dir.join("bands.csv").exists() && dir.join("components.csv").exists());
 }
@@ -366,7 +366,7 @@ fn reverse_rotation_is_allowed() {
         dir.to_str().unwrap(),
     ]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert_png(&dir.join("disk2_poincare.png"));
+    assert_png(&dir.join("disc2_poincare.png"));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -605,20 +605,20 @@ fn run_paper_both_ways(command: &str, args: &[&str], a: &Path, b: &Path) {
     }
 }
 
-/// Every column of `file` in `a` named by the paper file's probe `disc2`
-/// (and the names the built-in run shares) equals the built-in run's
-/// `disk2` (…) column in `b`, text for text (the shortest text that reads
-/// back as the same double); returns how many columns were compared.
+/// Every column of the built-in run's `file` in `b` equals the column of
+/// the same name in the paper file's run `a` (its probes are named as the
+/// built-in outputs: `disc2`, `journal_right`, …), text for text (the
+/// shortest text that reads back as the same double); returns how many
+/// columns were compared.
 fn assert_same_columns(a: &Path, b: &Path, file: &str) -> usize {
     let ((ha, ra), (hb, rb)) = (read_csv(&a.join(file)), read_csv(&b.join(file)));
     assert_eq!(ra.len(), rb.len(), "{file}: rows");
     assert!(!ra.is_empty(), "{file} is empty");
     let mut compared = 0;
     for (j, name) in hb.iter().enumerate() {
-        let wanted = name.replacen("disk", "disc", 1);
-        let i = ha.iter().position(|h| *h == wanted).unwrap_or_else(|| panic!("{file}: no {wanted} in {ha:?}"));
+        let i = ha.iter().position(|h| h == name).unwrap_or_else(|| panic!("{file}: no {name} in {ha:?}"));
         for (p, q) in ra.iter().zip(&rb) {
-            assert_eq!(p[i], q[j], "{file}: {wanted} against {name}");
+            assert_eq!(p[i], q[j], "{file}: {name}");
         }
         compared += 1;
     }
@@ -640,9 +640,8 @@ fn sweep_of_the_paper_rotor_file_is_the_built_in_sweep() {
     let ((_, ra), (hb, rb)) = (read_csv(&a.join("components.csv")), read_csv(&b.join("components.csv")));
     assert!(hb.len() > 10 && rb.len() == 2 * 4 && ra.len() == 2 * 10, "{} {}", rb.len(), ra.len());
     for q in &rb {
-        let signal = q[1].replacen("disk", "disc", 1);
-        let p = ra.iter().find(|p| p[0] == q[0] && p[1] == signal).unwrap_or_else(|| panic!("no {signal} at {}", q[0]));
-        assert_eq!(p[2..], q[2..], "{signal} at {} rpm", q[0]);
+        let p = ra.iter().find(|p| p[0] == q[0] && p[1] == q[1]).unwrap_or_else(|| panic!("no {} at {}", q[1], q[0]));
+        assert_eq!(p[2..], q[2..], "{} at {} rpm", q[1], q[0]);
     }
     let (_, revs) = read_csv(&a.join("bifurcation.csv"));
     assert!(revs.len() >= 2 * 8, "{} once-per-revolution samples", revs.len());
@@ -745,7 +744,7 @@ fn sweep_and_runup_refuse_paper_options_with_a_rotor_file() {
     for command in [&sweep[..], &runup[..]] {
         for (extra, needle) in [
             (&["--model", "full"][..], "--rotor runs the rotor's reduced model"),
-            (&["--bands-at", "disk2-y"][..], "--bands-at names a signal of the built-in paper rotor"),
+            (&["--bands-at", "disc2-y"][..], "--bands-at names a signal of the built-in paper rotor"),
         ] {
             let args = cat(command, extra);
             refused(&args, needle, true);

@@ -35,12 +35,12 @@ fn static_equilibria_agree() {
             let pairs = [
                 (reduced.journal_left_y, full.journal_left_y),
                 (reduced.journal_right_y, full.journal_right_y),
-                (reduced.disk1_y, full.disk1_y),
-                (reduced.disk2_y, full.disk2_y),
-                (reduced.disk2_x, full.disk2_x),
+                (reduced.disc1_y, full.disc1_y),
+                (reduced.disc2_y, full.disc2_y),
+                (reduced.disc2_x, full.disc2_x),
             ];
             for (r, f) in pairs {
-                assert!((r - f).abs() < 1e-3 * full.disk2_y.abs(), "{rpm} rpm: reduced {r} vs full {f}");
+                assert!((r - f).abs() < 1e-3 * full.disc2_y.abs(), "{rpm} rpm: reduced {r} vs full {f}");
             }
         }
     });
@@ -62,8 +62,8 @@ fn faulted_steady_state_1x_agrees_at_3000_rpm() {
             reduced.step(1.0 / fs, p.initial_speed).unwrap();
             full.step(1.0 / fs, p.initial_speed).unwrap();
             if k as f64 >= 1.5 * fs {
-                xr.push(reduced.outputs().disk2_x);
-                xf.push(full.outputs().disk2_x);
+                xr.push(reduced.outputs().disc2_x);
+                xf.push(full.outputs().disc2_x);
             }
         }
         let (ar, af) = (amplitude(&xr, fs, fr), amplitude(&xf, fs, fr));
@@ -100,7 +100,7 @@ fn a_lifted_state_starts_the_full_model_on_the_reduced_orbit() {
             reduced.step(p.solver.time_step, p.initial_speed).unwrap();
             full.step(p.solver.time_step, p.initial_speed).unwrap();
             let (r, f) = (reduced.outputs(), full.outputs());
-            worst = worst.max((r.disk2_x - f.disk2_x).hypot(r.disk2_y - f.disk2_y));
+            worst = worst.max((r.disc2_x - f.disc2_x).hypot(r.disc2_y - f.disc2_y));
         }
         println!("lifted: worst disc-2 difference over 100 steps {worst:.3e} m");
         assert!(worst < 1e-3 * p.rub.clearance, "{worst} m");

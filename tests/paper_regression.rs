@@ -45,7 +45,7 @@ impl Fingerprint {
             }
         }
         self.samples += 1;
-        self.last_disc2_x = o.disk2_x;
+        self.last_disc2_x = o.disc2_x;
         self.last_drive_torque = o.drive_torque;
         self.max_rub_force = self.max_rub_force.max(o.rub_normal_force);
     }

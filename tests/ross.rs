@@ -34,7 +34,9 @@ fn modes(file: &Path, model: &str, speed: f64) -> Vec<(f64, f64)> {
         .as_array()
         .unwrap()
         .iter()
-        .map(|m| (2.0 * std::f64::consts::PI * m["frequency_hz"].as_f64().unwrap(), m["damping_ratio"].as_f64().unwrap()))
+        .map(|m| {
+            (2.0 * std::f64::consts::PI * m["frequency_hz"].as_f64().unwrap(), m["damping_ratio"].as_f64().unwrap())
+        })
         .collect()
 }
 
@@ -53,7 +55,8 @@ fn agreement(name: &str, model: &str, max: f64) -> (f64, f64) {
     for s in modal["speeds"].as_array().unwrap() {
         let speed = s["speed"].as_f64().unwrap();
         let ours = modes(&fixture(&format!("{name}.toml")), model, speed);
-        let theirs = s["lateral_modes"].as_array().unwrap().iter().filter(|m| m["damping_ratio"].as_f64().unwrap() < 0.5);
+        let theirs =
+            s["lateral_modes"].as_array().unwrap().iter().filter(|m| m["damping_ratio"].as_f64().unwrap() < 0.5);
         for (m, near) in theirs.take(8).zip(&ours) {
             let (wd, ld) = (m["wd"].as_f64().unwrap(), m["log_dec"].as_f64().unwrap());
             if wd > max {
@@ -63,7 +66,10 @@ fn agreement(name: &str, model: &str, max: f64) -> (f64, f64) {
             worst_d = worst_d.max((log_decrement(near.1) - ld).abs() / (0.05 * ld.abs()).max(0.01));
         }
     }
-    eprintln!("{name}, {model}: frequencies within {:.3} %, log decrements within {worst_d:.2} of their tolerance", 100.0 * worst_f);
+    eprintln!(
+        "{name}, {model}: frequencies within {:.3} %, log decrements within {worst_d:.2} of their tolerance",
+        100.0 * worst_f
+    );
     (worst_f, worst_d)
 }
 
@@ -76,7 +82,11 @@ fn agreement(name: &str, model: &str, max: f64) -> (f64, f64) {
 fn the_ross_examples_modes_are_rosss() {
     for name in ["rotor_example", "rotor_example_with_damping"] {
         let (f, d) = agreement(name, "full", f64::INFINITY);
-        assert!(f < 0.005 && d <= 1.0, "{name}, full: frequencies off by {:.3} %, log decrements by {d} of the tolerance", 100.0 * f);
+        assert!(
+            f < 0.005 && d <= 1.0,
+            "{name}, full: frequencies off by {:.3} %, log decrements by {d} of the tolerance",
+            100.0 * f
+        );
         let rotor = Rotor::from_file(&fixture(&format!("{name}.toml"))).unwrap();
         let reduced = LinearModel::new(&rotor, Order::Reduced);
         let resolved = 2.0 * std::f64::consts::PI * reduced.resolved_hz().expect("a reduced model resolves");
@@ -235,11 +245,37 @@ fn what_rotorbed_does_not_model_is_refused_by_name() {
     refused(add("[\"MagneticBearingElement_MB\"]\nn = 1\n"), "MagneticBearingElement_MB", "linearised");
     refused(add("[\"CouplingElement_C\"]\nn = 1\n"), "CouplingElement_C", "coupling");
     refused(add("[\"Gizmo_1\"]\nn = 1\n"), "Gizmo_1", "does not model");
-    refused(|t| t.replace("tag = \"Bearing 1\"", "tag = \"Bearing 1\"\nn_link = 3"), "BearingElement_Bearing 1", "n_link");
-    refused(|t| t.replace("kyy = [1e6]\ntag = \"Bearing 1\"", "kyy = [1e6]\nmxx = [2.0]\ntag = \"Bearing 1\""), "Bearing 1", "mass coefficient");
-    refused(|t| t.replacen("alpha = 0.0\nbeta = 0.0\n\n[\"Shaft", "alpha = 0.0\nbeta = 0.0\n\n[\"Shaft", 1).replacen("tag = \"Shaft Element 0\"\nalpha = 0.0", "tag = \"Shaft Element 0\"\nalpha = 3.0", 1), "Shaft Element 0", "own damping");
+    refused(
+        |t| t.replace("tag = \"Bearing 1\"", "tag = \"Bearing 1\"\nn_link = 3"),
+        "BearingElement_Bearing 1",
+        "n_link",
+    );
+    refused(
+        |t| t.replace("kyy = [1e6]\ntag = \"Bearing 1\"", "kyy = [1e6]\nmxx = [2.0]\ntag = \"Bearing 1\""),
+        "Bearing 1",
+        "mass coefficient",
+    );
+    refused(
+        |t| {
+            t.replacen("alpha = 0.0\nbeta = 0.0\n\n[\"Shaft", "alpha = 0.0\nbeta = 0.0\n\n[\"Shaft", 1).replacen(
+                "tag = \"Shaft Element 0\"\nalpha = 0.0",
+                "tag = \"Shaft Element 0\"\nalpha = 3.0",
+                1,
+            )
+        },
+        "Shaft Element 0",
+        "own damping",
+    );
     refused(|t| t.replacen("shear_effects = true", "shear_effects = false", 1), "Shaft Element 0", "shear");
-    refused(|t| t.replacen("n = 1\ntag = \"Shaft Element 1\"", "n = 0\ntag = \"Shaft Element 1\"", 1), "Shaft Element 1", "layers");
+    refused(
+        |t| t.replacen("n = 1\ntag = \"Shaft Element 1\"", "n = 0\ntag = \"Shaft Element 1\"", 1),
+        "Shaft Element 1",
+        "layers",
+    );
     refused(|t| t.replacen("tag = \"Bearing 0\"", "tag = \"Bearing 0\"\nfrobnicate = 1", 1), "Bearing 0", "frobnicate");
-    refused(|t| t.replacen("shear_method_calc = \"cowper\"", "shear_method_calc = \"hutchinson\"", 1), "Shaft Element 0", "Cowper");
+    refused(
+        |t| t.replacen("shear_method_calc = \"cowper\"", "shear_method_calc = \"hutchinson\"", 1),
+        "Shaft Element 0",
+        "Cowper",
+    );
 }

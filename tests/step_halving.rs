@@ -33,7 +33,7 @@ fn peaks(mut p: Parameters, rpm: f64, h: f64, start: Option<State>) -> [f64; 3] 
     let x: Vec<f64> = (0..(RECORD * SAMPLE_RATE) as usize)
         .map(|_| {
             sim.step(1.0 / SAMPLE_RATE, rpm * RPM).expect("recording run");
-            sim.outputs().disk2_x
+            sim.outputs().disc2_x
         })
         .collect();
     order_peaks(&x, SAMPLE_RATE, rpm)

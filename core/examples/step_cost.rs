@@ -36,7 +36,7 @@ fn measured_runup(sim: &mut Simulator) -> f64 {
     let mut sum = 0.0;
     for k in 1..=(duration * rate) as usize {
         sim.step(1.0 / rate, top * (k as f64 / rate) / duration).expect("step");
-        sum += sim.outputs().disk2_x;
+        sum += sim.outputs().disc2_x;
     }
     sum
 }

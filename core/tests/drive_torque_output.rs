@@ -233,8 +233,8 @@ fn steady_whirl_takes_the_unbalance_power() {
         let o = sim.outputs();
         torque += o.drive_torque / n as f64;
         phi.push(o.rotor_angle);
-        d1.push((o.disk1_x, o.disk1_y));
-        d2.push((o.disk2_x, o.disk2_y));
+        d1.push((o.disc1_x, o.disc1_y));
+        d2.push((o.disc2_x, o.disc2_y));
         let s = sim.state();
         let (u, v) = (&s.kinematics.displacement, &s.kinematics.velocity);
         let (j, q) = (RIGHT_JOURNAL, PEDESTAL);

@@ -36,7 +36,7 @@ fn run_up_from_rest_to_10000_rpm_with_both_faults() {
     for k in 1..=n {
         sim.step(dt, top * k as f64 / n as f64).unwrap_or_else(|e| panic!("step {k}: {e}"));
         let o = sim.outputs();
-        let all = [o.disk1_x, o.disk1_y, o.disk2_x, o.disk2_y, o.journal_left_x, o.journal_left_y, o.journal_right_x];
+        let all = [o.disc1_x, o.disc1_y, o.disc2_x, o.disc2_y, o.journal_left_x, o.journal_left_y, o.journal_right_x];
         assert!(all
             .iter()
             .chain(&[o.journal_right_y, o.pedestal_x, o.pedestal_y, o.rub_normal_force])
@@ -332,10 +332,10 @@ fn an_interval_is_split_into_equal_internal_steps() {
 #[test]
 fn output_values_follow_their_names() {
     let o = rotorbed_core::Outputs {
-        disk1_x: 1.0,
-        disk1_y: 2.0,
-        disk2_x: 3.0,
-        disk2_y: 4.0,
+        disc1_x: 1.0,
+        disc1_y: 2.0,
+        disc2_x: 3.0,
+        disc2_y: 4.0,
         journal_left_x: 5.0,
         journal_left_y: 6.0,
         journal_right_x: 7.0,
@@ -349,7 +349,7 @@ fn output_values_follow_their_names() {
     };
     let v = o.values();
     let at = |name: &str| v[rotorbed_core::Outputs::NAMES.iter().position(|n| *n == name).unwrap()];
-    assert_eq!((at("disk1.x"), at("disk2.y"), at("journal_right.x"), at("pedestal.y")), (1.0, 4.0, 7.0, 10.0));
+    assert_eq!((at("disc1.x"), at("disc2.y"), at("journal_right.x"), at("pedestal.y")), (1.0, 4.0, 7.0, 10.0));
     assert_eq!((at("rub.normal_force"), at("rub.contact"), at("rotor_angle")), (11.0, 1.0, 13.0));
     assert_eq!(at("drive.torque"), 14.0);
     let unit = |name: &str| {

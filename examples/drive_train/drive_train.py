@@ -50,7 +50,7 @@ COLUMNS = [
     "drive.speed", "drive.angle", "drive.current", "drive.voltage", "drive.torque_mean", "drive.speed_setpoint",
     "drive.load_torque",  # the load the drive used during the step
     "rotorbed.speed",  # the speed the rotor was held at during the step
-    "rotorbed.drive.torque", "rotorbed.disk2.x", "rotorbed.disk2.y", "rotorbed.rub.normal_force",
+    "rotorbed.drive.torque", "rotorbed.disc2.x", "rotorbed.disc2.y", "rotorbed.rub.normal_force",
     "rotorbed.rotor_angle",
 ]
 
@@ -207,7 +207,7 @@ def plot(traces, path, rpm=30 / np.pi):
         ax[0].plot(t["time"], t["drive.speed"] * rpm, label=f"drive.speed ({name})", **s)
         ax[1].plot(t["time"], t["rotorbed.drive.torque"] * 1e3, label=f"rotorbed.drive.torque ({name})", **s)
         ax[1].plot(t["time"], t["drive.torque_mean"] * 1e3, label=f"drive.torque_mean ({name})", alpha=0.7, **s)
-        ax[2].plot(t["rotorbed.disk2.x"] * 1e6, t["rotorbed.disk2.y"] * 1e6, label=name, **s)
+        ax[2].plot(t["rotorbed.disc2.x"] * 1e6, t["rotorbed.disc2.y"] * 1e6, label=name, **s)
     first = next(iter(traces.values()))
     ax[0].plot(first["time"], first["drive.speed_setpoint"] * rpm, "k:", lw=1, label="set-point")
     ax[0].set(xlabel="time (s)", ylabel="speed (rpm)", title="Speed")

@@ -78,7 +78,7 @@ pub enum Kind<M: Model> {
 
 /// One variable of the model.
 pub struct Variable<M: Model> {
-    /// FMI name (structured naming: `disk1.x`).
+    /// FMI name (structured naming: `disc1.x`).
     pub name: &'static str,
     /// Value reference, unique over all variables of the model (FMI 3.0
     /// requires it; FMI 2.0 uses the same numbers). Value reference

@@ -170,10 +170,10 @@ fn outputs_are_the_cores_list() {
     assert!(Outputs::NAMES.contains(&RUB_CONTACT_NAME));
     // The getters read the fields the core's `values` lists.
     let o = Outputs {
-        disk1_x: 1.0,
-        disk1_y: 2.0,
-        disk2_x: 3.0,
-        disk2_y: 4.0,
+        disc1_x: 1.0,
+        disc1_y: 2.0,
+        disc2_x: 3.0,
+        disc2_y: 4.0,
         journal_left_x: 5.0,
         journal_left_y: 6.0,
         journal_right_x: 7.0,

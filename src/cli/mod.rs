@@ -133,7 +133,7 @@ fn flatten(prefix: &str, table: &toml::Table, out: &mut Vec<(String, toml::Value
 
 /// The CSV header of a record of every output: `time_s,speed_rpm,` then
 /// each output's name with `_` for `.` and its unit without dots
-/// (`disk1_x_m`, …, `rub_normal_force_N`, `rub_contact`, `rotor_angle_rad`,
+/// (`disc1_x_m`, …, `rub_normal_force_N`, `rub_contact`, `rotor_angle_rad`,
 /// `drive_torque_Nm`).
 pub fn csv_header() -> String {
     let columns = Outputs::NAMES.iter().zip(Outputs::UNITS).map(|(name, unit)| {

@@ -43,7 +43,7 @@ impl BandSignal {
         }
     }
 
-    /// `disk2_x`, …, as in the CSV files.
+    /// `disc2_x`, …, as in the CSV files.
     pub fn name(self) -> String {
         let (l, a) = self.index();
         format!("{}_{}", LOCATIONS[l].stem, ["x", "y"][a])

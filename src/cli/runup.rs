@@ -73,9 +73,9 @@ pub struct Args {
     #[arg(long, default_value_t = 250.0, allow_negative_numbers = true)]
     pub bands_step_rpm: f64,
     /// Output folder (created): `runup.csv`, `tracks.csv`, `bands.csv`,
-    /// `components.csv`, the waterfalls `disk2_x_waterfall.png`,
-    /// `disk2_y_waterfall.png`, `journal_right_x_waterfall.png`,
-    /// `journal_right_y_waterfall.png` and the tracks `disk2_tracks.png`,
+    /// `components.csv`, the waterfalls `disc2_x_waterfall.png`,
+    /// `disc2_y_waterfall.png`, `journal_right_x_waterfall.png`,
+    /// `journal_right_y_waterfall.png` and the tracks `disc2_tracks.png`,
     /// `journal_right_tracks.png`. With `--rotor`: the same for every
     /// probe (`{probe}_x_waterfall.png`, …, `{probe}_tracks.png`), the CSV
     /// columns named from its probes and rubs.

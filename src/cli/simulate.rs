@@ -44,7 +44,7 @@ pub struct Args {
     /// recorded, s (>= 0), so that the start-up transient has died out.
     #[arg(long, default_value_t = DEFAULT_SETTLE_S, allow_negative_numbers = true)]
     pub settle: f64,
-    /// Output folder (created): `outputs.csv` and, for `disk2` and
+    /// Output folder (created): `outputs.csv` and, for `disc2` and
     /// `journal_right` (with `--rotor`: for every probe of the file),
     /// `*_waveform.png`, `*_orbit.png`, `*_spectrum.png`, `*_poincare.png`.
     #[arg(long)]
@@ -162,7 +162,7 @@ pub fn write_csv(path: &Path, rec: &Record) -> Result<(), CliError> {
 
 /// A measuring point: file stem, name for people, and its x and y.
 pub struct Location {
-    /// File name stem, e.g. `disk2`.
+    /// File name stem, e.g. `disc2`.
     pub stem: &'static str,
     /// Name in titles, e.g. `disc 2`.
     pub name: &'static str,
@@ -174,7 +174,7 @@ pub struct Location {
 
 /// Disc 2 and the right journal.
 pub const LOCATIONS: [Location; 2] = [
-    Location { stem: "disk2", name: "disc 2", x: |o| o.disk2_x, y: |o| o.disk2_y },
+    Location { stem: "disc2", name: "disc 2", x: |o| o.disc2_x, y: |o| o.disc2_y },
     Location { stem: "journal_right", name: "right journal", x: |o| o.journal_right_x, y: |o| o.journal_right_y },
 ];
 

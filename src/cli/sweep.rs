@@ -74,9 +74,9 @@ pub struct Args {
     #[arg(long, value_enum)]
     pub bands_at: Option<BandSignal>,
     /// Output folder (created): `peaks.csv`, `bands.csv`, `components.csv`,
-    /// `bifurcation.csv`, `bifurcation.png`, `disk2_peaks.png`,
-    /// `journal_right_peaks.png`, and the waterfalls `disk2_x_waterfall.png`,
-    /// `disk2_y_waterfall.png`, `journal_right_x_waterfall.png`,
+    /// `bifurcation.csv`, `bifurcation.png`, `disc2_peaks.png`,
+    /// `journal_right_peaks.png`, and the waterfalls `disc2_x_waterfall.png`,
+    /// `disc2_y_waterfall.png`, `journal_right_x_waterfall.png`,
     /// `journal_right_y_waterfall.png`. With `--rotor`: the same for every
     /// probe (`{probe}_peaks.png`, `{probe}_x_waterfall.png`, …), each
     /// probe's `{probe}_bifurcation.png`, and every probe in the CSV files.

@@ -166,7 +166,7 @@ pub fn record_from(sim: &mut AnySimulator, rpm: f64, settle: f64, length: f64) -
     for _ in 0..n {
         sim.step(1.0 / SAMPLE_RATE, speed)?;
         let o = sim.outputs();
-        for (c, v) in ch.iter_mut().zip([o.disk2_x, o.disk2_y, o.journal_right_x, o.journal_right_y, o.rotor_angle]) {
+        for (c, v) in ch.iter_mut().zip([o.disc2_x, o.disc2_y, o.journal_right_x, o.journal_right_y, o.rotor_angle]) {
             c.push(v);
         }
     }

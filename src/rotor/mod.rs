@@ -153,7 +153,15 @@ fn pchip_slopes(xs: &[f64], ys: &[f64]) -> Vec<f64> {
         }
     }
     // (numpy's sign: 0 for 0)
-    let sign = |x: f64| if x > 0.0 { 1 } else if x < 0.0 { -1 } else { 0 };
+    let sign = |x: f64| {
+        if x > 0.0 {
+            1
+        } else if x < 0.0 {
+            -1
+        } else {
+            0
+        }
+    };
     let edge = |h0: f64, h1: f64, m0: f64, m1: f64| {
         let d = ((2.0 * h0 + h1) * m0 - h0 * m1) / (h0 + h1);
         if sign(d) != sign(m0) {

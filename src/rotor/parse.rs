@@ -520,7 +520,9 @@ fn linear(s: &Section) -> Result<BearingLaw, RotorFileError> {
         .collect();
     let interpolation = match s.opt_choice("interpolation", &["linear", "ross_linear", "ross_pchip"])? {
         Some(_) if n == 1 => {
-            return Err(s.error(Some("interpolation"), "is for a table against `speed`: these coefficients are constant"))
+            return Err(
+                s.error(Some("interpolation"), "is for a table against `speed`: these coefficients are constant")
+            )
         }
         None | Some("linear") => Interpolation::Linear,
         Some("ross_linear") => Interpolation::RossLinear,

@@ -42,7 +42,10 @@ pub fn is_ross(text: &str) -> bool {
 /// The element kinds ROSS saves, by their table's prefix, that a rotor
 /// file has no counterpart for, and what to use instead.
 const REFUSED: &[(&str, &str)] = &[
-    ("PointMass_", "a point mass (ROSS's support masses): model the support as a rotorbed [[pedestal]] under the bearing"),
+    (
+        "PointMass_",
+        "a point mass (ROSS's support masses): model the support as a rotorbed [[pedestal]] under the bearing",
+    ),
     ("MagneticBearingElement_", "a magnetic bearing: give its linearised stiffness and damping as a BearingElement"),
     ("CouplingElement_", "a coupling: rotorbed has none; model the shaft up to the coupling"),
     ("GearElement_", "a gear: rotorbed has none"),
@@ -270,15 +273,7 @@ pub fn rotor_file(text: &str, file: &str, name: &str) -> Result<String, RotorFil
         };
         let t = RossTable { source, name: key.to_string(), table };
         if key == "parameters" {
-            t.known(&[
-                "default_damping_ratio",
-                "alpha",
-                "beta",
-                "min_w",
-                "max_w",
-                "rated_w",
-                "modal_damping_ratio",
-            ])?;
+            t.known(&["default_damping_ratio", "alpha", "beta", "min_w", "max_w", "rated_w", "modal_damping_ratio"])?;
             for field in ["default_damping_ratio", "modal_damping_ratio"] {
                 if t.opt_f64(field)?.is_some_and(|x| x != 0.0) {
                     return Err(t.error(
@@ -323,7 +318,9 @@ pub fn rotor_file(text: &str, file: &str, name: &str) -> Result<String, RotorFil
                     "elements \"{}\" and \"{}\" are both at n = {}: ROSS adds them in parallel as layers of one \
                      section; rotorbed has one section an element (give the section's outer and inner diameters \
                      in one element)",
-                    shafts[i - 1].tag, s.tag, s.n
+                    shafts[i - 1].tag,
+                    s.tag,
+                    s.n
                 )
             } else {
                 format!("no element has n = {i}: the shaft elements must follow each other from n = 0")
@@ -367,11 +364,7 @@ pub fn rotor_file(text: &str, file: &str, name: &str) -> Result<String, RotorFil
         }
         for (field, values) in COEFFICIENTS.iter().zip(b.k.iter().chain(&b.c)) {
             if values.iter().any(|&x| x != 0.0) {
-                let _ = writeln!(
-                    w,
-                    "{field} = {}",
-                    if b.speeds.is_some() { list(values) } else { num(values[0]) }
-                );
+                let _ = writeln!(w, "{field} = {}", if b.speeds.is_some() { list(values) } else { num(values[0]) });
             }
         }
     }

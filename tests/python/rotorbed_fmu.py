@@ -54,7 +54,7 @@ def vr(name):
 
 
 REAL_OUTPUTS = [
-    "disk1.x", "disk1.y", "disk2.x", "disk2.y",
+    "disc1.x", "disc1.y", "disc2.x", "disc2.y",
     "journal_left.x", "journal_left.y", "journal_right.x", "journal_right.y",
     "pedestal.x", "pedestal.y", "rub.normal_force", "rotor_angle", "drive.torque",
 ]

@@ -71,7 +71,7 @@ def jacobi(n, h, libcosim):
         d.doStep(t, step)
         r.doStep(t, step)
         speed, load = get(d, dv, "speed"), get(r, rv, "drive.torque")
-        out[k] = speed, load, get(r, rv, "disk2.x")
+        out[k] = speed, load, get(r, rv, "disc2.x")
     for f, _ in fmus.values():
         f.terminate()
         f.freeInstance()
@@ -85,7 +85,7 @@ def test_each_master_is_a_jacobi_coupling_reproduced_bit_for_bit(run):
     np.testing.assert_allclose(fm["time"][:n], lc["time"], rtol=0, atol=1e-9)
     for trace, libcosim in [(fm, False), (lc, True)]:
         ours = jacobi(n, h, libcosim)
-        for j, name in enumerate(["drive.speed", "rotorbed.drive.torque", "rotorbed.disk2.x"]):
+        for j, name in enumerate(["drive.speed", "rotorbed.drive.torque", "rotorbed.disc2.x"]):
             assert np.array_equal(trace[name][:n], ours[:, j]), f"{'libcosim' if libcosim else 'fmpy'}: {name}"
 
 
@@ -103,7 +103,7 @@ def test_the_masters_differ_by_the_response_to_the_first_load(run):
     assert dw[-1] < 0.1 * bound
     # The rotors too: the disc-2 orbits agree to 1e-4 of their size (the
     # rub begins at 0.8 s).
-    x = fm["rotorbed.disk2.x"][:n], lc["rotorbed.disk2.x"]
+    x = fm["rotorbed.disc2.x"][:n], lc["rotorbed.disc2.x"]
     assert np.abs(x[0] - x[1]).max() < 1e-4 * np.ptp(x[1])
     assert lc["rotorbed.rub.normal_force"].max() > 0.0
 

@@ -110,7 +110,7 @@ def test_errors_name_their_cause_and_reset_recovers():
     f = s.fmu
     refused(s, lambda: f.doStep(0.0, 1e-3), "fmi3DoStep", "not allowed in Instantiated (only in StepMode)")
     calls = [
-        (lambda: f.fmi3GetFloat64(f.component, (c_uint32 * 1)(VR["disk1.x"]), 1, (c_double * 2)(), 2), "nValues = 2"),
+        (lambda: f.fmi3GetFloat64(f.component, (c_uint32 * 1)(VR["disc1.x"]), 1, (c_double * 2)(), 2), "nValues = 2"),
         (lambda: f.setFloat64([VR["speed"]], [float("nan")]), "`speed` = NaN is not finite"),
         (lambda: f.setFloat64([9999], [1.0]), "value reference 9999"),
         (lambda: f.setFloat64([VR["bearing.clearance"]], [1e-3]), "fixed parameter"),

@@ -46,7 +46,7 @@ def test_out_of_order_calls(slave):
     f.reset()
     refused(slave, lambda: f.exitInitializationMode(), "fmi2ExitInitializationMode", "Instantiated")
     f.reset()
-    refused(slave, lambda: f.getReal([vr("disk1.x")]), "fmi2GetReal", "Instantiated")
+    refused(slave, lambda: f.getReal([vr("disc1.x")]), "fmi2GetReal", "Instantiated")
     f.reset()
     refused(slave, lambda: f.terminate(), "fmi2Terminate")
     f.reset()
@@ -87,7 +87,7 @@ def test_bad_speed_is_refused(slave, w):
 
 def test_outputs_and_unknown_references_cannot_be_set(slave):
     slave.initialize()
-    refused(slave, lambda: slave.fmu.setReal([vr("disk1.x")], [0.0]), "disk1.x", "output")
+    refused(slave, lambda: slave.fmu.setReal([vr("disc1.x")], [0.0]), "disc1.x", "output")
     slave.fmu.reset()
     slave.initialize()
     refused(slave, lambda: slave.fmu.getReal([9999]), "value reference 9999")
@@ -134,8 +134,8 @@ def test_unsupported_functions_return_error_and_say_why(slave):
     slave.initialize()
     f = slave.fmu
     calls = [
-        (lambda: f.getDirectionalDerivative([vr("disk1.x")], [vr("speed")], [1.0]), "fmi2GetDirectionalDerivative"),
-        (lambda: f.getRealOutputDerivatives([vr("disk1.x")], [1]), "fmi2GetRealOutputDerivatives"),
+        (lambda: f.getDirectionalDerivative([vr("disc1.x")], [vr("speed")], [1.0]), "fmi2GetDirectionalDerivative"),
+        (lambda: f.getRealOutputDerivatives([vr("disc1.x")], [1]), "fmi2GetRealOutputDerivatives"),
         (lambda: f.cancelStep(), "fmi2CancelStep"),
         (lambda: f.getStatus(0), "fmi2GetStatus"),
         (lambda: f.getIntegerStatus(0), "fmi2GetIntegerStatus"),

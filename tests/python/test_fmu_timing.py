@@ -95,7 +95,7 @@ def test_other_derivative_orders_are_refused_with_a_reason(order):
 
 
 @pytest.mark.parametrize("name,value,words", [
-    ("disk1.x", 1.0, "`disk1.x` is not a continuous Real input"),
+    ("disc1.x", 1.0, "`disc1.x` is not a continuous Real input"),
     ("speed", math.nan, "not finite"),
     ("speed", math.inf, "not finite"),
 ])

@@ -15,13 +15,13 @@ use crate::stepper::Kinematics;
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Outputs {
     /// Disc 1 centre (mean of nodes 7 and 8), x.
-    pub disk1_x: f64,
+    pub disc1_x: f64,
     /// Disc 1 centre, y.
-    pub disk1_y: f64,
+    pub disc1_y: f64,
     /// Disc 2 centre (mean of nodes 18 and 19), x.
-    pub disk2_x: f64,
+    pub disc2_x: f64,
     /// Disc 2 centre, y.
-    pub disk2_y: f64,
+    pub disc2_y: f64,
     /// Left journal (node 1), x.
     pub journal_left_x: f64,
     /// Left journal, y.
@@ -50,10 +50,10 @@ impl Outputs {
     pub const COUNT: usize = 14;
     /// The output names, in the order of [`Outputs::values`].
     pub const NAMES: [&'static str; Self::COUNT] = [
-        "disk1.x",
-        "disk1.y",
-        "disk2.x",
-        "disk2.y",
+        "disc1.x",
+        "disc1.y",
+        "disc2.x",
+        "disc2.y",
         "journal_left.x",
         "journal_left.y",
         "journal_right.x",
@@ -73,10 +73,10 @@ impl Outputs {
     /// (`rub.contact` as 0 or 1).
     pub fn values(&self) -> [f64; Self::COUNT] {
         [
-            self.disk1_x,
-            self.disk1_y,
-            self.disk2_x,
-            self.disk2_y,
+            self.disc1_x,
+            self.disc1_y,
+            self.disc2_x,
+            self.disc2_y,
             self.journal_left_x,
             self.journal_left_y,
             self.journal_right_x,
@@ -158,10 +158,10 @@ impl<const N: usize, const H: usize, const NL: usize> Simulator<N, H, NL> {
         let probe = |i: usize| r.probes.get(i).copied().unwrap_or([0.0; 2]);
         let [d1, d2, jl, jr, ped] = [0, 1, 2, 3, 4].map(probe);
         Outputs {
-            disk1_x: d1[0],
-            disk1_y: d1[1],
-            disk2_x: d2[0],
-            disk2_y: d2[1],
+            disc1_x: d1[0],
+            disc1_y: d1[1],
+            disc2_x: d2[0],
+            disc2_y: d2[1],
             journal_left_x: jl[0],
             journal_left_y: jl[1],
             journal_right_x: jr[0],

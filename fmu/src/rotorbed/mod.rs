@@ -47,10 +47,10 @@ macro_rules! out {
 /// The real outputs of the core's `Outputs`, in its order (value
 /// references 2–13, then 15: `drive.torque` came after `rub.contact`).
 pub const REAL_OUTPUTS: [RealOutput; 13] = [
-    out!("disk1.x", 2, "m", "Disc 1 centre, horizontal displacement", disk1_x),
-    out!("disk1.y", 3, "m", "Disc 1 centre, vertical displacement", disk1_y),
-    out!("disk2.x", 4, "m", "Disc 2 centre, horizontal displacement", disk2_x),
-    out!("disk2.y", 5, "m", "Disc 2 centre, vertical displacement", disk2_y),
+    out!("disc1.x", 2, "m", "Disc 1 centre, horizontal displacement", disc1_x),
+    out!("disc1.y", 3, "m", "Disc 1 centre, vertical displacement", disc1_y),
+    out!("disc2.x", 4, "m", "Disc 2 centre, horizontal displacement", disc2_x),
+    out!("disc2.y", 5, "m", "Disc 2 centre, vertical displacement", disc2_y),
     out!("journal_left.x", 6, "m", "Left journal (node 1), horizontal", journal_left_x),
     out!("journal_left.y", 7, "m", "Left journal (node 1), vertical", journal_left_y),
     out!("journal_right.x", 8, "m", "Right journal (node 25, absolute), horizontal", journal_right_x),
