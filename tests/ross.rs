@@ -256,13 +256,7 @@ fn what_rotorbed_does_not_model_is_refused_by_name() {
         "mass coefficient",
     );
     refused(
-        |t| {
-            t.replacen("alpha = 0.0\nbeta = 0.0\n\n[\"Shaft", "alpha = 0.0\nbeta = 0.0\n\n[\"Shaft", 1).replacen(
-                "tag = \"Shaft Element 0\"\nalpha = 0.0",
-                "tag = \"Shaft Element 0\"\nalpha = 3.0",
-                1,
-            )
-        },
+        |t| t.replacen("tag = \"Shaft Element 0\"\nalpha = 0.0", "tag = \"Shaft Element 0\"\nalpha = 3.0", 1),
         "Shaft Element 0",
         "own damping",
     );

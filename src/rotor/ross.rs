@@ -285,9 +285,9 @@ pub fn rotor_file(text: &str, file: &str, name: &str) -> Result<String, RotorFil
             alpha_beta = [t.opt_f64("alpha")?.unwrap_or(0.0), t.opt_f64("beta")?.unwrap_or(0.0)];
         } else if key.starts_with("ShaftElement_") {
             shafts.push(shaft(&t, &mut materials)?);
-        } else if key.starts_with("DiskElement_") {
+        } else if let Some(tail) = key.strip_prefix("DiskElement_") {
             t.known(DISK_FIELDS)?;
-            let tag = t.str("tag").unwrap_or(&key["DiskElement_".len()..]);
+            let tag = t.str("tag").unwrap_or(tail);
             discs.push(Disc {
                 name: identifier(tag, "disk"),
                 n: t.usize("n")?,
