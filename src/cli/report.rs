@@ -13,9 +13,9 @@ use crate::plot::{line_chart, Chart, Series, Style};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum BandSignal {
     /// Disc 2, horizontal.
-    Disk2X,
+    Disc2X,
     /// Disc 2, vertical.
-    Disk2Y,
+    Disc2Y,
     /// Right journal (node 25), horizontal.
     JournalRightX,
     /// Right journal (node 25), vertical.
@@ -25,7 +25,7 @@ pub enum BandSignal {
 impl BandSignal {
     /// All four, in the order of [`LOCATIONS`] × (x, y).
     pub const ALL: [BandSignal; 4] =
-        [BandSignal::Disk2X, BandSignal::Disk2Y, BandSignal::JournalRightX, BandSignal::JournalRightY];
+        [BandSignal::Disc2X, BandSignal::Disc2Y, BandSignal::JournalRightX, BandSignal::JournalRightY];
 
     /// Position in [`Self::ALL`].
     pub fn position(self) -> usize {
@@ -36,8 +36,8 @@ impl BandSignal {
     /// `(location index, axis index)`.
     pub fn index(self) -> (usize, usize) {
         match self {
-            BandSignal::Disk2X => (0, 0),
-            BandSignal::Disk2Y => (0, 1),
+            BandSignal::Disc2X => (0, 0),
+            BandSignal::Disc2Y => (0, 1),
             BandSignal::JournalRightX => (1, 0),
             BandSignal::JournalRightY => (1, 1),
         }
