@@ -273,3 +273,53 @@ fn what_rotorbed_does_not_model_is_refused_by_name() {
         "Cowper",
     );
 }
+
+/// `rotor` with every shaft element split into `k` (diameters linear along
+/// each): the same shaft, a finer mesh; every node number times `k`.
+fn refined(rotor: &Rotor, k: usize) -> Rotor {
+    let mut r = rotor.clone();
+    r.elements = rotor
+        .elements
+        .iter()
+        .flat_map(|e| {
+            (0..k).map(move |j| {
+                let at = |d: [f64; 2], t: f64| d[0] + (d[1] - d[0]) * t;
+                let (a, b) = (j as f64 / k as f64, (j + 1) as f64 / k as f64);
+                rotorbed::rotor::Element {
+                    length: e.length / k as f64,
+                    outer: [at(e.outer, a), at(e.outer, b)],
+                    inner: [at(e.inner, a), at(e.inner, b)],
+                    material: e.material,
+                    tag: None,
+                }
+            })
+        })
+        .collect();
+    r.discs.iter_mut().for_each(|d| d.node *= k);
+    r.bearings.iter_mut().for_each(|b| b.node *= k);
+    r.probes = vec![];
+    r
+}
+
+/// The tapered, hollow rotor's modes on its bearings are those of its
+/// mesh, not of its coarseness: with every element split into eight, its
+/// first eight damped frequencies at rest move by less than 0.05 % (they
+/// move 0.010 %), so its 0.25–0.71 % from ROSS is no mesh error of
+/// rotorbed's elements.
+#[test]
+fn the_tapered_rotors_modes_are_converged_in_its_mesh() {
+    let rotor = Rotor::from_file(&fixture("tapered_three_bearing.toml")).unwrap();
+    let frequencies = |r: &Rotor| -> Vec<f64> {
+        let m = LinearModel::new(r, Order::Full);
+        let mats = m.linearized(0.0, 9.81).unwrap();
+        m.modes(&mats, 0.0, 1000.0, 0.5).iter().map(|w| w.frequency_hz).take(8).collect()
+    };
+    let (coarse, fine) = (frequencies(&rotor), frequencies(&refined(&rotor, 8)));
+    assert_eq!(coarse.len(), 8);
+    let worst = coarse.iter().zip(&fine).map(|(a, b)| (a - b).abs() / b).fold(0.0, f64::max);
+    eprintln!(
+        "tapered_three_bearing: eight elements for one move the first eight frequencies by {:.3} %",
+        100.0 * worst
+    );
+    assert!(worst < 5e-4, "{coarse:?} against {fine:?}");
+}
