@@ -27,7 +27,7 @@ use rotorbed_core::reduced::rayleigh_coefficients;
 use crate::full::FullShaft;
 use crate::linear::{whirling_modes, WhirlingMode};
 use crate::reduction::Reduction;
-use crate::rotor::{BearingLaw, Damping, ProbeAt, Rotor};
+use crate::rotor::{BearingLaw, Coefficients, Damping, ProbeAt, Rotor};
 
 /// Full-order or reduced.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -349,6 +349,30 @@ impl LinearModel {
             out = [out[0] - ped.stiffness[0] * u[i], out[1] - ped.stiffness[1] * u[i + 1]];
         }
         out
+    }
+
+    /// Each bearing's linear coefficients at `speed` (rad/s), in the
+    /// rotor's order: a film's linearised about the static equilibrium
+    /// under `gravity` (its tangent at the journal's position relative to
+    /// its housing, at rest: `K = −∂F/∂u`, `C = −∂F/∂u̇`), a linear
+    /// bearing's from its table.
+    pub fn bearing_coefficients(&self, speed: f64, gravity: f64) -> Result<Vec<Coefficients>, String> {
+        let u = self.equilibrium(speed, gravity)?;
+        let mut out = Vec::new();
+        for (b, bearing) in self.rotor.bearings.iter().enumerate() {
+            let coefficients = match &bearing.law {
+                BearingLaw::Film(params) => {
+                    let (j, p) = self.ends(b);
+                    let rel = |d: usize| u[j + d] - p.map_or(0.0, |p| u[p + d]);
+                    let t = ShortBearing::from(params).force_and_tangent([rel(0), rel(1)], [0.0, 0.0], speed);
+                    let minus = |a: [[f64; 2]; 2]| a.map(|row| row.map(|x| -x));
+                    Coefficients { speed, stiffness: minus(t.d_position), damping: minus(t.d_velocity) }
+                }
+                BearingLaw::Linear { .. } => bearing.law.coefficients_at(speed).expect("a linear bearing"),
+            };
+            out.push(coefficients);
+        }
+        Ok(out)
     }
 
     /// The model linearised about its static equilibrium at `speed`: the

@@ -97,9 +97,10 @@ fn the_ross_examples_modes_are_rosss() {
 
 /// A rotor of tapered and hollow elements on three bearings, two with
 /// speed-dependent cross-coupled coefficients (pchip and linear): within
-/// 1 % of ROSS, rotorbed's frequencies 0.25–0.71 % below (the tapered and
-/// hollow elements are formulated differently: rotorbed's tapered stiffness
-/// is exact by flexibility, ROSS's is Genta–Gugliotta's conical element).
+/// 1 % of ROSS, rotorbed's frequencies 0.25–0.71 % below ROSS's on the
+/// fixture's coarse mesh, to which ROSS's conical elements converge as
+/// their mesh is refined (docs/ross.md: 0.017 % at eight elements for one;
+/// rotorbed's tapered stiffness is exact by flexibility).
 #[test]
 fn a_tapered_hollow_rotor_on_speed_dependent_bearings_is_within_one_percent_of_ross() {
     let (f, d) = agreement("tapered_three_bearing", "full", f64::INFINITY);
@@ -322,4 +323,38 @@ fn the_tapered_rotors_modes_are_converged_in_its_mesh() {
         100.0 * worst
     );
     assert!(worst < 5e-4, "{coarse:?} against {fine:?}");
+}
+
+/// `export-ross` of a rotor on films, read back (through the ROSS reader):
+/// at a speed of the export's table its modes are those of the films
+/// linearised at that speed, to rounding. (With ROSS, `scripts/ross-fixtures
+/// --export-check` checks ROSS's modes of the same file.)
+#[test]
+fn export_ross_writes_the_linearised_rotor_back() {
+    let dir = std::env::temp_dir().join(format!("rotorbed-ross-export-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let exported = dir.join("overhung-ross.toml");
+    let overhung = Path::new(env!("CARGO_MANIFEST_DIR")).join("rotors/overhung.toml");
+    let o = Command::new(env!("CARGO_BIN_EXE_rotorbed"))
+        .args(["export-ross", overhung.to_str().unwrap(), "--out", exported.to_str().unwrap()])
+        .args(["--speeds-rpm", "1000,3000,6000"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("1 rubs"), "the dropped rub is said");
+    for rpm in [1000.0, 3000.0, 6000.0] {
+        let (a, b) = (modes(&overhung, "full", rpm * RPM), modes(&exported, "full", rpm * RPM));
+        assert!(a.len() >= 8 && a.len() == b.len(), "{a:?} {b:?}");
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x.0 - y.0).abs() <= 1e-9 * x.0 && (x.1 - y.1).abs() <= 1e-9, "{rpm} rpm: {x:?} against {y:?}");
+        }
+    }
+    let on_pedestals = Path::new(env!("CARGO_MANIFEST_DIR")).join("rotors/loose-left.toml");
+    let o = Command::new(env!("CARGO_BIN_EXE_rotorbed"))
+        .args(["export-ross", on_pedestals.to_str().unwrap(), "--out", dir.join("x.toml").to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("pedestals"));
+    let _ = std::fs::remove_dir_all(&dir);
 }

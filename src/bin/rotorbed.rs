@@ -1,7 +1,7 @@
 //! `rotorbed`: the faulted-rotor test bed from the shell.
 
 use clap::{Parser, Subcommand};
-use rotorbed::cli::{campbell, fmu, import_ross, modes, rotor, runup, simulate, sweep, validate};
+use rotorbed::cli::{campbell, export_ross, fmu, import_ross, modes, rotor, runup, simulate, sweep, validate};
 
 /// A dual-disc flexible rotor on two short journal bearings, with pedestal
 /// looseness and disc-casing rub: natural frequencies, Campbell diagram,
@@ -39,6 +39,9 @@ enum Command {
     /// Writes the rotor file of a rotor ROSS saved (ross-rotordynamics'
     /// Rotor.save), with ROSS's node numbers and tags.
     ImportRoss(import_ross::Args),
+    /// Writes a rotor as ROSS saves one, for ROSS's Rotor.load (films as
+    /// linear coefficients linearised over a speed table).
+    ExportRoss(export_ross::Args),
 }
 
 fn main() {
@@ -53,6 +56,7 @@ fn main() {
         Command::Rotor(a) => rotor::run(a),
         Command::Fmu(a) => fmu::run(a),
         Command::ImportRoss(a) => import_ross::run(a),
+        Command::ExportRoss(a) => export_ross::run(a),
     };
     if let Err(e) = result {
         eprintln!("rotorbed: {e}");

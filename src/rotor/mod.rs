@@ -18,6 +18,7 @@ mod error;
 mod parse;
 mod read;
 pub mod ross;
+pub mod ross_save;
 
 use std::path::Path;
 

@@ -1,0 +1,103 @@
+//! A rotor written as ROSS saves one (`Rotor.save`, ross-rotordynamics
+//! 3.x TOML), for ROSS's `Rotor.load`: shaft elements with their
+//! materials, disks, and every bearing as ROSS's linear `BearingElement`
+//! against speed, a film's coefficients linearised about the static
+//! equilibrium at each speed of the table (`rotorbed export-ross`). The
+//! reverse of [`super::ross`].
+//!
+//! What ROSS's linear rotor has no place for is not written, and the file
+//! says so in its head: rubs, looseness, unbalances, probes. A rotor with
+//! pedestals is refused (ROSS models a support's mass as a point mass with
+//! linked bearings, which this writer does not write).
+
+use std::fmt::Write;
+
+use super::{Coefficients, Rotor};
+
+/// A number as TOML that reads back to the same double.
+fn num(x: f64) -> String {
+    let s = format!("{x:?}");
+    if s.contains(['.', 'e', 'E', 'n', 'i']) {
+        s
+    } else {
+        format!("{s}.0")
+    }
+}
+
+fn list(v: impl IntoIterator<Item = f64>) -> String {
+    format!("[ {},]", v.into_iter().map(num).collect::<Vec<_>>().join(", "))
+}
+
+fn quote(s: &str) -> String {
+    format!("\"{}\"", s.replace('\\', "\\\\").replace('"', "\\\""))
+}
+
+/// The ROSS file of `rotor`: `alpha_beta` its shaft's Rayleigh
+/// coefficients (1/s, s), `tables[b]` bearing `b`'s coefficients at the
+/// speeds of the table (rad/s, ascending, the same for every bearing).
+pub fn ross_file(rotor: &Rotor, alpha_beta: [f64; 2], tables: &[Vec<Coefficients>]) -> Result<String, String> {
+    if !rotor.pedestals.is_empty() {
+        return Err(format!(
+            "rotor \"{}\" has pedestals: ROSS models a support's mass as a point mass with linked bearings, which \
+             export-ross does not write; put its bearings on the ground to export it",
+            rotor.name
+        ));
+    }
+    let mut out = String::new();
+    let w = &mut out;
+    let _ = writeln!(w, "# Written by rotorbed export-ross from rotor \"{}\" ({}).", rotor.name, rotor.description);
+    let _ = writeln!(w, "# ROSS's linear rotor: every bearing as linear coefficients against speed (a film's");
+    let _ = writeln!(w, "# linearised about the static equilibrium at each speed); not written: rubs, looseness,");
+    let _ = writeln!(w, "# unbalances and probes.\n");
+    let _ = writeln!(w, "ross_version = \"3.1.0\"\n");
+    let _ = writeln!(w, "[parameters]\ndefault_damping_ratio = 0.0");
+    let _ = writeln!(w, "alpha = {}\nbeta = {}", num(alpha_beta[0]), num(alpha_beta[1]));
+    let tag = |i: usize, e: &super::Element| e.tag.clone().unwrap_or_else(|| format!("Shaft Element {i}"));
+    for (i, e) in rotor.elements.iter().enumerate() {
+        let _ = writeln!(w, "\n[\"ShaftElement_{}\"]", tag(i, e));
+        let _ = writeln!(w, "L = {}", num(e.length));
+        let _ = writeln!(w, "idl = {}\nodl = {}", num(e.inner[0]), num(e.outer[0]));
+        let _ = writeln!(w, "idr = {}\nodr = {}", num(e.inner[1]), num(e.outer[1]));
+        let _ = writeln!(w, "n = {i}\naxial_force = 0\ntorque = 0");
+        let _ = writeln!(w, "shear_effects = true\nrotary_inertia = true\ngyroscopic = true");
+        let _ = writeln!(w, "shear_method_calc = \"cowper\"\ntag = {}\nalpha = 0.0\nbeta = 0.0", quote(&tag(i, e)));
+    }
+    for d in &rotor.discs {
+        let e = &d.element;
+        let _ = writeln!(w, "\n[\"DiskElement_{}\"]", d.name);
+        let _ = writeln!(w, "Id = {}\nIp = {}\nm = {}", num(e.diametral_inertia), num(e.polar_inertia), num(e.mass));
+        let _ = writeln!(w, "n = {}\nscale_factor = 1.0\ntag = {}", d.node, quote(&d.name));
+    }
+    for (b, table) in rotor.bearings.iter().zip(tables) {
+        let _ = writeln!(w, "\n[\"BearingElement_{}\"]", b.name);
+        for (name, i, j, stiffness) in [
+            ("kxx", 0, 0, true),
+            ("kxy", 0, 1, true),
+            ("kyx", 1, 0, true),
+            ("kyy", 1, 1, true),
+            ("cxx", 0, 0, false),
+            ("cxy", 0, 1, false),
+            ("cyx", 1, 0, false),
+            ("cyy", 1, 1, false),
+        ] {
+            let value = |c: &Coefficients| if stiffness { c.stiffness[i][j] } else { c.damping[i][j] };
+            let _ = writeln!(w, "{name} = {}", list(table.iter().map(value)));
+        }
+        let zeros = list(table.iter().map(|_| 0.0));
+        for name in ["kzz", "czz", "mxx", "mxy", "myx", "myy", "mzz"] {
+            let _ = writeln!(w, "{name} = {zeros}");
+        }
+        if table.len() > 1 {
+            let _ = writeln!(w, "frequency = {}", list(table.iter().map(|c| c.speed)));
+        }
+        let _ = writeln!(w, "interpolation = \"linear\"\nn = {}\nscale_factor = 1\ntag = {}", b.node, quote(&b.name));
+    }
+    for (i, e) in rotor.elements.iter().enumerate() {
+        let m = &rotor.materials[e.material];
+        let g = m.material.youngs_modulus / (2.0 * (1.0 + m.material.poisson_ratio));
+        let _ = writeln!(w, "\n[\"ShaftElement_{}\".material]", tag(i, e));
+        let _ = writeln!(w, "name = {}\nrho = {}", quote(&m.name), num(m.material.density));
+        let _ = writeln!(w, "E = {}\nG_s = {}", num(m.material.youngs_modulus), num(g));
+    }
+    Ok(out)
+}
