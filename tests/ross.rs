@@ -358,3 +358,44 @@ fn export_ross_writes_the_linearised_rotor_back() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("pedestals"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The walk-through of docs/ross.md: ROSS's `rotor_example()` imported, a
+/// rub and an unbalance added to the imported file, simulated: the CSV
+/// names the rub and the probes the import put at the discs and bearings,
+/// the rub touches, and every probe has its pictures.
+#[test]
+fn an_imported_rotor_with_a_rub_added_simulates() {
+    let dir = std::env::temp_dir().join(format!("rotorbed-ross-rub-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("rotor_example.toml");
+    let run = |args: &[&str]| {
+        let o = Command::new(env!("CARGO_BIN_EXE_rotorbed")).args(args).output().unwrap();
+        assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    run(&["import-ross", fixture("rotor_example.toml").to_str().unwrap(), "--out", file.to_str().unwrap()]);
+    let mut text = std::fs::read_to_string(&file).unwrap();
+    text +=
+        "\n[[rub]]\nname = \"seal\"\nnode = 3\nclearance = 100e-6\nstiffness = 2e7\nfriction = 0.1\nradius = 0.025\n";
+    text += "\n[[unbalance]]\nnode = 2\nmagnitude = 2e-4\n";
+    std::fs::write(&file, text).unwrap();
+    let out = dir.join("sim");
+    let (f, o) = (file.to_str().unwrap(), out.to_str().unwrap());
+    let summary =
+        run(&["simulate", "--rotor", f, "--speed-rpm", "900", "--duration", "0.5", "--settle", "0.5", "--out", o]);
+    let csv = std::fs::read_to_string(out.join("outputs.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    for column in ["Disk_0_x_m", "Disk_1_y_m", "Bearing_0_x_m", "Bearing_1_y_m", "seal_normal_force_N", "seal_contact"]
+    {
+        assert!(header.contains(&column), "{column} in {header:?}");
+    }
+    let contact = header.iter().position(|h| *h == "seal_contact").unwrap();
+    let touching = csv.lines().skip(1).filter(|l| l.split(',').nth(contact) == Some("1")).count();
+    assert!(touching > 0, "the seal never touches: {summary}");
+    for probe in ["Disk_0", "Disk_1", "Bearing_0", "Bearing_1"] {
+        for picture in ["orbit", "waveform", "spectrum"] {
+            assert!(out.join(format!("{probe}_{picture}.png")).exists(), "{probe}_{picture}.png");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
