@@ -278,16 +278,7 @@ fn firmware_of_a_model_image_matches_host_bit_for_bit() {
     let (n, h, nl) = OVERHUNG;
     let p = decoded.layout.nonlinear_pairs as usize;
     assert_eq!((2 * (decoded.pairs + decoded.layout.pedestals.len()), decoded.pairs, 2 * p), (n, h, nl));
-    let mut shaft = Box::new(RotorModel::<{ OVERHUNG.1 }> {
-        mass: nalgebra::SMatrix::zeros(),
-        stiffness: nalgebra::SMatrix::zeros(),
-        gyroscopic: nalgebra::SMatrix::zeros(),
-        weight_per_g: nalgebra::SVector::zeros(),
-        rayleigh_omega: [0.0; 2],
-        polar_inertia: 0.0,
-        disc1: [0; 2],
-        disc2: [0; 2],
-    });
+    let mut shaft = Box::new(RotorModel::<{ OVERHUNG.1 }>::ZERO);
     decoded.shaft_into(&mut shaft).expect("the shaft");
     let shaft: &'static RotorModel<{ OVERHUNG.1 }> = Box::leak(shaft);
     for v in &VARIANTS {

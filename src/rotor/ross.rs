@@ -141,7 +141,7 @@ pub fn identifier(tag: &str, prefix: &str) -> String {
 }
 
 /// A number as TOML that reads back to the same double.
-fn num(x: f64) -> String {
+pub(super) fn num(x: f64) -> String {
     let s = format!("{x:?}");
     if s.contains(['.', 'e', 'E', 'n', 'i']) {
         s
@@ -154,7 +154,8 @@ fn list(v: &[f64]) -> String {
     format!("[{}]", v.iter().map(|&x| num(x)).collect::<Vec<_>>().join(", "))
 }
 
-fn quote(s: &str) -> String {
+/// A TOML string.
+pub(super) fn quote(s: &str) -> String {
     format!("\"{}\"", s.replace('\\', "\\\\").replace('"', "\\\""))
 }
 

@@ -12,24 +12,12 @@
 
 use std::fmt::Write;
 
+use super::ross::{num, quote};
 use super::{Coefficients, Rotor};
 
-/// A number as TOML that reads back to the same double.
-fn num(x: f64) -> String {
-    let s = format!("{x:?}");
-    if s.contains(['.', 'e', 'E', 'n', 'i']) {
-        s
-    } else {
-        format!("{s}.0")
-    }
-}
-
+/// An array as ROSS writes one (`[ a, b,]`).
 fn list(v: impl IntoIterator<Item = f64>) -> String {
     format!("[ {},]", v.into_iter().map(num).collect::<Vec<_>>().join(", "))
-}
-
-fn quote(s: &str) -> String {
-    format!("\"{}\"", s.replace('\\', "\\\\").replace('"', "\\\""))
 }
 
 /// The ROSS file of `rotor`: `alpha_beta` its shaft's Rayleigh

@@ -153,26 +153,27 @@ def test_the_fmus_outputs_equal_simulate_rotor_on_the_same_run(fmus, rotor, fmi,
         assert np.max(np.abs(cli - fmu)) <= 1e-9 * scale, f"{rotor} {name}"
 
 
+def fmi2_callbacks(log):
+    """fmpy's FMI 2.0 callbacks with a logger that appends each message to `log`."""
+    from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE, \
+        fmi2CallbackFreeMemoryTYPE, fmi2StepFinishedTYPE, calloc, free
+    cb = fmi2CallbackFunctions()
+    cb.logger = fmi2CallbackLoggerTYPE(lambda env, instance, status, category, message: log.append(message.decode()))
+    cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    cb.stepFinished = fmi2StepFinishedTYPE()
+    cb.componentEnvironment = None
+    return cb
+
+
 def slave(fmu, fmi, log):
     md = read_model_description(str(fmu))
     cls = FMU2Slave if fmi == "2" else FMU3Slave
     s = cls(guid=md.guid if fmi == "2" else md.instantiationToken, unzipDirectory=extract(str(fmu)),
             modelIdentifier=md.coSimulation.modelIdentifier, instanceName="rotor")
     if fmi == "2":
-        from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE, \
-            fmi2CallbackFreeMemoryTYPE, fmi2StepFinishedTYPE, calloc, free
-
-        def logger(env, instance, status, category, message):
-            log.append(message.decode())
-
-        cb = fmi2CallbackFunctions()
-        cb.logger = fmi2CallbackLoggerTYPE(logger)
-        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        cb.stepFinished = fmi2StepFinishedTYPE()
-        cb.componentEnvironment = None
-        s._keep = cb
-        s.instantiate(callbacks=cb)
+        s._keep = fmi2_callbacks(log)
+        s.instantiate(callbacks=s._keep)
         s.setupExperiment(startTime=0.0)
     else:
         s.instantiate(logMessage=lambda env, status, category, message: log.append(message.decode()))
@@ -239,8 +240,6 @@ def test_instantiation_without_the_image_is_refused_with_why(fmus, tmp_path):
     """An FMU whose resources lost the image, or hold a broken one:
     fmi2Instantiate returns NULL and logs which file and why."""
     import shutil
-    from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE, \
-        fmi2CallbackFreeMemoryTYPE, fmi2StepFinishedTYPE, calloc, free
     md = read_model_description(str(fmus["overhung", "2"]))
     for damage, expected in [("missing", "model.img"), ("cut", "ends inside")]:
         d = pathlib.Path(extract(str(fmus["overhung", "2"])))
@@ -250,12 +249,7 @@ def test_instantiation_without_the_image_is_refused_with_why(fmus, tmp_path):
         else:
             image.write_bytes(image.read_bytes()[:1000])
         log = []
-        cb = fmi2CallbackFunctions()
-        cb.logger = fmi2CallbackLoggerTYPE(lambda env, instance, status, category, message: log.append(message.decode()))
-        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        cb.stepFinished = fmi2StepFinishedTYPE()
-        cb.componentEnvironment = None
+        cb = fmi2_callbacks(log)
         s = FMU2Slave(guid=md.guid, unzipDirectory=str(d), modelIdentifier="rotorbed_rotor", instanceName="x")
         with pytest.raises(Exception):
             s.instantiate(callbacks=cb)

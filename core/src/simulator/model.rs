@@ -112,6 +112,21 @@ static REDUCED: RotorModel<N_PAIRS> = RotorModel {
     disc2: DISC2,
 };
 
+impl<const H: usize> RotorModel<H> {
+    /// All zeros: storage that a model image's shaft is read into
+    /// ([`crate::image::Image::shaft_into`]).
+    pub const ZERO: Self = Self {
+        mass: SMatrix::from_array_storage(ArrayStorage([[0.0; H]; H])),
+        stiffness: SMatrix::from_array_storage(ArrayStorage([[0.0; H]; H])),
+        gyroscopic: SMatrix::from_array_storage(ArrayStorage([[0.0; H]; H])),
+        weight_per_g: SVector::from_array_storage(ArrayStorage([[0.0; H]])),
+        rayleigh_omega: [0.0; 2],
+        polar_inertia: 0.0,
+        disc1: [0; 2],
+        disc2: [0; 2],
+    };
+}
+
 impl RotorModel<N_PAIRS> {
     /// The committed Craig-Bampton reduction (a `'static` table).
     pub const fn reduced() -> &'static Self {

@@ -24,9 +24,10 @@ use rotorbed_core::image::{Image, Named};
 use rotorbed_core::layout::{ElementKind, Layout, ELEMENT_FIELDS, ELEMENT_SWITCHES};
 use rotorbed_core::params::{Parameters, REAL_PARAMETERS, RPM};
 use rotorbed_core::simulator::{BuildError, GENERAL_PAIRS};
-use rotorbed_core::{GeneralSimulator, Readings, RotorModel, State, StepError};
+use rotorbed_core::{GeneralSimulator, Readings, RotorModel, State};
 
 use crate::model::{DisplayUnit, Experiment, Kind, Model, ModelInfo, ReferenceExperiment, StepFailure, Variable};
+use crate::speed_step::speed_step;
 
 /// The image's file in the FMU's `resources/`.
 pub const IMAGE_FILE: &str = "model.img";
@@ -96,16 +97,7 @@ impl Definition {
     /// The definition of an image's bytes; the error says what is wrong.
     pub fn from_image(bytes: Vec<u8>) -> Result<Self, String> {
         let image = Image::decode(&bytes).map_err(|e| format!("{IMAGE_FILE}: {e}"))?;
-        let mut shaft = Box::new(RotorModel::<GENERAL_PAIRS> {
-            mass: nalgebra::SMatrix::zeros(),
-            stiffness: nalgebra::SMatrix::zeros(),
-            gyroscopic: nalgebra::SMatrix::zeros(),
-            weight_per_g: nalgebra::SVector::zeros(),
-            rayleigh_omega: [0.0; 2],
-            polar_inertia: 0.0,
-            disc1: [0; 2],
-            disc2: [0; 2],
-        });
+        let mut shaft = Box::new(RotorModel::<GENERAL_PAIRS>::ZERO);
         image.shaft_into(&mut shaft).map_err(|e| format!("{IMAGE_FILE}: {e}"))?;
         let mut variables = Vec::new();
         let mut vr = 0u32;
@@ -320,41 +312,15 @@ impl Model for RotorFile {
         Ok(m)
     }
 
-    /// As the paper rotor's FMU: the speed starts the step at
-    /// `inputs.speed` and ends it at `inputs.speed + rates.speed·h`.
+    /// As the paper rotor's FMU ([`speed_step`]).
     fn step(&mut self, h: f64, inputs: &Inputs, rates: &Inputs) -> Result<(), StepFailure> {
-        let before = self.sim.state();
-        let end = inputs.speed + rates.speed * h;
-        if !end.is_finite() {
-            return Err(StepFailure::Error(format!(
-                "the speed {} rad/s with derivative {} rad/s² reaches {end} rad/s at the end of the step",
-                inputs.speed, rates.speed
-            )));
-        }
-        let result = self.sim.step_from(h, inputs.speed, end);
-        let readings = self.sim.readings();
-        let state = self.sim.state();
-        let finite = readings.probes.iter().flatten().chain(&readings.rub_force).all(|x| x.is_finite())
-            && state.drive_torque.is_finite();
-        match result {
-            Ok(()) if finite => {
-                self.readings = readings;
-                Ok(())
-            }
-            Ok(()) => {
-                self.sim.set_state(before);
-                self.read();
-                Err(StepFailure::Discard("the solver's result is not finite".into()))
-            }
-            Err(e) => {
-                self.sim.set_state(before);
-                self.read();
-                Err(match e {
-                    StepError::Solver { .. } => StepFailure::Discard(e.to_string()),
-                    _ => StepFailure::Error(e.to_string()),
-                })
-            }
-        }
+        let finite = |sim: &GeneralSimulator| {
+            let r = sim.readings();
+            r.probes.iter().flatten().chain(&r.rub_force).all(|x| x.is_finite()) && sim.state().drive_torque.is_finite()
+        };
+        let result = speed_step(&mut self.sim, h, inputs.speed, rates.speed, finite);
+        self.read();
+        result
     }
 
     fn state(&self) -> Vec<u8> {

@@ -10,9 +10,10 @@
 use std::sync::OnceLock;
 
 use rotorbed_core::params::{BOOLEAN_PARAMETERS, REAL_PARAMETERS, RPM};
-use rotorbed_core::{Outputs, Parameters, Simulator, State, StepError};
+use rotorbed_core::{Outputs, Parameters, Simulator, State};
 
 use crate::model::{DisplayUnit, Experiment, Kind, Model, ModelInfo, ReferenceExperiment, StepFailure, Variable};
+use crate::speed_step::speed_step;
 
 /// Value reference of the input `speed`, rad/s.
 pub const VR_SPEED: u32 = 1;
@@ -206,34 +207,10 @@ impl Model for Rotorbed {
     /// `inputs.speed + rates.speed·h`: the core's linear ramp, so the
     /// angular acceleration is `rates.speed` over the step (0: held).
     fn step(&mut self, h: f64, inputs: &Inputs, rates: &Inputs) -> Result<(), StepFailure> {
-        let before = self.sim.state();
-        let end = inputs.speed + rates.speed * h;
-        if !end.is_finite() {
-            return Err(StepFailure::Error(format!(
-                "the speed {} rad/s with derivative {} rad/s² reaches {end} rad/s at the end of the step",
-                inputs.speed, rates.speed
-            )));
-        }
-        let result = self.sim.step_from(h, inputs.speed, end);
-        let outputs = self.sim.outputs();
-        let finite = outputs.values().iter().all(|x| x.is_finite());
-        match result {
-            Ok(()) if finite => {
-                self.outputs = outputs;
-                Ok(())
-            }
-            Ok(()) => {
-                self.set(before);
-                Err(StepFailure::Discard("the solver's result is not finite".into()))
-            }
-            Err(e) => {
-                self.set(before);
-                Err(match e {
-                    StepError::Solver { .. } => StepFailure::Discard(e.to_string()),
-                    _ => StepFailure::Error(e.to_string()),
-                })
-            }
-        }
+        let finite = |sim: &Simulator| sim.outputs().values().iter().all(|x| x.is_finite());
+        let result = speed_step(&mut self.sim, h, inputs.speed, rates.speed, finite);
+        self.outputs = self.sim.outputs();
+        result
     }
 
     fn state(&self) -> Vec<u8> {
