@@ -29,4 +29,4 @@ pub mod model;
 pub mod package;
 pub mod rotor_file;
 pub mod rotorbed;
-pub mod speed_step;
+pub mod speed;

@@ -27,7 +27,8 @@ use rotorbed_core::simulator::{BuildError, GENERAL_PAIRS};
 use rotorbed_core::{GeneralSimulator, Readings, RotorModel, State};
 
 use crate::model::{DisplayUnit, Experiment, Kind, Model, ModelInfo, ReferenceExperiment, StepFailure, Variable};
-use crate::speed_step::speed_step;
+pub use crate::speed::Inputs;
+use crate::speed::{speed_input, speed_step};
 
 /// The image's file in the FMU's `resources/`.
 pub const IMAGE_FILE: &str = "model.img";
@@ -53,13 +54,6 @@ pub struct RotorParameters {
     pub run: Parameters,
     /// The elements' values.
     pub layout: Layout,
-}
-
-/// The input: shaft speed, rad/s.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Inputs {
-    /// Shaft speed Ω, rad/s.
-    pub speed: f64,
 }
 
 /// A rotor read from an image: its shaft, its start values, its variables.
@@ -105,18 +99,7 @@ impl Definition {
             vr += 1;
             vr
         };
-        variables.push(Variable {
-            name: "speed",
-            value_reference: next(),
-            description: "Shaft speed from the communication point it is set for (held over the step, or ramped with \
-                          its derivative)",
-            kind: Kind::RealInput {
-                unit: "rad/s",
-                display_unit: Some("rpm"),
-                get: Box::new(|u: &Inputs| u.speed),
-                set: Box::new(|u: &mut Inputs, x| u.speed = x),
-            },
-        });
+        variables.push(speed_input(next()));
         let names = image.names;
         for i in 0..image.layout.probes.len() {
             let probe = names.of(Named::Probe, i);
@@ -312,7 +295,7 @@ impl Model for RotorFile {
         Ok(m)
     }
 
-    /// As the paper rotor's FMU ([`speed_step`]).
+    /// As the paper rotor's FMU ([`crate::speed`]).
     fn step(&mut self, h: f64, inputs: &Inputs, rates: &Inputs) -> Result<(), StepFailure> {
         let finite = |sim: &GeneralSimulator| {
             let r = sim.readings();

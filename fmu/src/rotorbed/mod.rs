@@ -13,7 +13,8 @@ use rotorbed_core::params::{BOOLEAN_PARAMETERS, REAL_PARAMETERS, RPM};
 use rotorbed_core::{Outputs, Parameters, Simulator, State};
 
 use crate::model::{DisplayUnit, Experiment, Kind, Model, ModelInfo, ReferenceExperiment, StepFailure, Variable};
-use crate::speed_step::speed_step;
+pub use crate::speed::Inputs;
+use crate::speed::{speed_input, speed_step};
 
 /// Value reference of the input `speed`, rad/s.
 pub const VR_SPEED: u32 = 1;
@@ -72,13 +73,6 @@ pub const REAL_OUTPUTS: [RealOutput; 13] = [
 /// Name of the Boolean output.
 pub const RUB_CONTACT_NAME: &str = "rub.contact";
 
-/// The input: shaft speed, rad/s.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Inputs {
-    /// Shaft speed Ω, rad/s.
-    pub speed: f64,
-}
-
 /// The rotor: the core's simulator and its outputs at the present state.
 pub struct Rotorbed {
     sim: Box<Simulator>,
@@ -98,18 +92,7 @@ impl Rotorbed {
 }
 
 fn variables() -> Vec<Variable<Rotorbed>> {
-    let mut v = vec![Variable {
-        name: "speed",
-        value_reference: VR_SPEED,
-        description: "Shaft speed from the communication point it is set for (held over the step, or ramped with \
-                      its derivative)",
-        kind: Kind::RealInput {
-            unit: "rad/s",
-            display_unit: Some("rpm"),
-            get: Box::new(|u: &Inputs| u.speed),
-            set: Box::new(|u: &mut Inputs, x| u.speed = x),
-        },
-    }];
+    let mut v = vec![speed_input(VR_SPEED)];
     // Output i reads field i of the core's outputs: the table's getters are
     // plain functions, so each output reads through its index.
     macro_rules! real_outputs {
