@@ -218,15 +218,8 @@ const SHAFT_FIELDS: &[&str] = &[
 const MATERIAL_FIELDS: &[&str] = &["name", "rho", "E", "G_s", "Poisson", "color"];
 const DISK_FIELDS: &[&str] = &["n", "m", "Id", "Ip", "tag", "color", "scale_factor"];
 const COEFFICIENTS: [&str; 8] = ["kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy"];
+/// A bearing's or seal's fields beside its [`COEFFICIENTS`].
 const SUPPORT_FIELDS: &[&str] = &[
-    "kxx",
-    "kxy",
-    "kyx",
-    "kyy",
-    "cxx",
-    "cxy",
-    "cyx",
-    "cyy",
     "kzz",
     "czz",
     "mxx",
@@ -462,7 +455,7 @@ fn shaft(t: &RossTable, materials: &mut Vec<Material>) -> Result<Shaft, RotorFil
 }
 
 fn support(t: &RossTable) -> Result<Support, RotorFileError> {
-    t.known(SUPPORT_FIELDS)?;
+    t.known(&[&COEFFICIENTS[..], SUPPORT_FIELDS].concat())?;
     if t.value("n_link").is_some_and(|v| v.as_integer().is_some()) {
         return Err(t.error(
             Some("n_link"),
@@ -490,8 +483,8 @@ fn support(t: &RossTable) -> Result<Support, RotorFileError> {
         }
         Ok(v)
     };
-    let k = [read("kxx")?, read("kxy")?, read("kyx")?, read("kyy")?];
-    let c = [read("cxx")?, read("cxy")?, read("cyx")?, read("cyy")?];
+    let [kxx, kxy, kyx, kyy, cxx, cxy, cyx, cyy] = COEFFICIENTS.map(read);
+    let (k, c) = ([kxx?, kxy?, kyx?, kyy?], [cxx?, cxy?, cyx?, cyy?]);
     let axial = ["kzz", "czz"].iter().any(|f| t.array(f).ok().flatten().is_some_and(|v| v.iter().any(|&x| x != 0.0)));
     let interpolation = match t.str("interpolation").unwrap_or("pchip") {
         "linear" => "ross_linear",

@@ -192,31 +192,25 @@ def test_a_serialized_state_continues_bit_for_bit_in_another_instance(fmus, roto
     for s in (a, b):
         s.enterInitializationMode()
         s.exitInitializationMode()
-    t = 0.0
-    for _ in range(40):
-        set_([vr["speed"]], [2000 * RPM])
-        a.doStep(t, 1e-3)
-        t += 1e-3
+
+    def run(s, set_speed, get_values, start, rpm):
+        """40 steps of 1 ms from `start` s at `rpm`: the values read after each."""
+        rows = []
+        for k in range(40):
+            set_speed([vr["speed"]], [rpm * RPM])
+            s.doStep(start + k * 1e-3, 1e-3)
+            rows.append(get_values(real))
+        return rows
+
+    run(a, set_, get, 0.0, 2000)
     bytes_ = a.serializeFMUState(a.getFMUState()) if fmi == "3" else a.serializeFMUstate(a.getFMUstate())
-    rows_a = []
-    for _ in range(40):
-        set_([vr["speed"]], [2500 * RPM])
-        a.doStep(t, 1e-3)
-        t += 1e-3
-        rows_a.append(get(real))
+    rows_a = run(a, set_, get, 40e-3, 2500)
     if fmi == "2":
         b.setFMUstate(b.deSerializeFMUstate(bytes_))
-        set_b, get_b = b.setReal, b.getReal
+        rows_b = run(b, b.setReal, b.getReal, 40e-3, 2500)
     else:
         b.setFMUState(b.deserializeFMUState(bytes_))
-        set_b, get_b = b.setFloat64, b.getFloat64
-    t = 40e-3
-    rows_b = []
-    for _ in range(40):
-        set_b([vr["speed"]], [2500 * RPM])
-        b.doStep(t, 1e-3)
-        t += 1e-3
-        rows_b.append(get_b(real))
+        rows_b = run(b, b.setFloat64, b.getFloat64, 40e-3, 2500)
     assert rows_a == rows_b
     assert all(np.isfinite(rows_a).ravel())
     for s in (a, b):
