@@ -332,6 +332,19 @@ pub fn unwrap_angle(angle: &[f64]) -> Vec<f64> {
 /// other (a window of 16 revolutions separates ½X, 1X and 2X exactly).
 /// `None` when the window is not wholly inside the record.
 pub fn order_in_angle_window(angle: &[f64], signal: &[f64], order: f64, centre: f64, half_width: f64) -> Option<f64> {
+    order_vector_in_angle_window(angle, signal, order, centre, half_width).map(|(amplitude, _)| amplitude)
+}
+
+/// [`order_in_angle_window`]'s amplitude with the order's phase lag, rad
+/// in `[0, 2π)`: the signal read as `A cos(kθ − φ)` in the (unwrapped)
+/// angle `θ`, the lag from `θ = 0` (mod 2π) to the order's positive peak.
+pub fn order_vector_in_angle_window(
+    angle: &[f64],
+    signal: &[f64],
+    order: f64,
+    centre: f64,
+    half_width: f64,
+) -> Option<(f64, f64)> {
     let n = angle.len().min(signal.len());
     if n < 3 || half_width.is_nan() || half_width <= 0.0 {
         return None;
@@ -367,7 +380,7 @@ pub fn order_in_angle_window(angle: &[f64], signal: &[f64], order: f64, centre: 
         re += w * (x - mean) * a.cos();
         im -= w * (x - mean) * a.sin();
     }
-    Some(2.0 * re.hypot(im) / total)
+    Some((2.0 * re.hypot(im) / total, (-im).atan2(re).rem_euclid(TAU)))
 }
 
 #[cfg(test)]

@@ -32,6 +32,9 @@
 //! * [`reduced`]: the committed Craig-Bampton reduction of the full model.
 //! * [`params`], [`simulator`], [`state`]: the public API; the
 //!   simulator's own step is in `simulator::lean` (docs/performance.md).
+//! * [`monitor`]: what a machinery monitor reports (1X, ½X, 2X, 3X
+//!   vectors, direct, Smax, gap, whirl, fault fractions, alarms), once a
+//!   revolution where the rotor runs.
 //! * [`cases`]: the settled motions the cost measurements start from.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
@@ -44,6 +47,7 @@ pub mod geometry;
 pub mod image;
 pub mod layout;
 pub mod linalg;
+pub mod monitor;
 pub mod params;
 pub mod reduced;
 pub mod simulator;

@@ -366,6 +366,7 @@ fn step_error(e: &StepError) -> (&'static str, u64) {
             },
             time.to_bits(),
         ),
+        StepError::Monitor(_) => ("monitor not this rotor's", 0),
     }
 }
 

@@ -22,6 +22,8 @@ pub enum StepError {
         /// What failed.
         cause: NewmarkError,
     },
+    /// The monitor is not this rotor's.
+    Monitor(crate::monitor::MonitorError),
 }
 
 impl fmt::Display for StepError {
@@ -31,6 +33,7 @@ impl fmt::Display for StepError {
             StepError::InvalidSpeed(w) => write!(f, "speed {w} rad/s is not finite"),
             StepError::IntervalTooLong(h) => write!(f, "interval {h} s needs more than 2^32 internal steps"),
             StepError::Solver { time, cause } => write!(f, "solver failed at t = {time} s: {cause:?}"),
+            StepError::Monitor(e) => write!(f, "monitor: {e}"),
         }
     }
 }

@@ -26,6 +26,7 @@ mod laws;
 mod lean;
 mod load;
 mod model;
+mod monitoring;
 mod outputs;
 mod pairs;
 mod reference;
@@ -319,7 +320,7 @@ impl<const N: usize, const H: usize, const NL: usize> Simulator<N, H, NL> {
     /// as it was.
     pub fn step(&mut self, interval: f64, speed: f64) -> Result<(), StepError> {
         let Self { model, engine, state, last_stats, .. } = self;
-        drive::<N, H, NL>(model, engine, state, last_stats, interval, speed)
+        drive::<N, H, NL>(model, engine, state, last_stats, interval, speed, &mut |_, _, _, _| {})
     }
 
     /// [`Simulator::step`] after a jump of the speed to `start_speed` at the
@@ -360,7 +361,8 @@ fn start_is_finite<const N: usize>(state: &State<N>, speed: f64) -> Result<(), B
 /// [`Simulator::step`] with the stepping algorithm `engine`: splits the
 /// interval into equal internal steps, ramps the speed linearly, applies the
 /// impact law after each step and commits the state only if every step
-/// succeeded.
+/// succeeded. `observe` sees the state after each internal step, with the
+/// step's length and the angle it turned.
 fn drive<const N: usize, const H: usize, const NL: usize>(
     model: &Model<H>,
     engine: &mut impl Engine<N, H, NL>,
@@ -368,6 +370,7 @@ fn drive<const N: usize, const H: usize, const NL: usize>(
     last_stats: &mut StepStats,
     interval: f64,
     speed: f64,
+    observe: &mut impl FnMut(&Model<H>, &State<N>, f64, f64),
 ) -> Result<(), StepError> {
     if !(interval.is_finite() && interval > 0.0) {
         return Err(StepError::InvalidInterval(interval));
@@ -404,9 +407,11 @@ fn drive<const N: usize, const H: usize, const NL: usize>(
             }
         }
         state.contact_force = spin.close_step::<N, H, NL>(model, &mut state.kinematics, &step, state.multiplier);
+        let turned = phi - state.rotor_angle;
         state.rotor_angle = phi.rem_euclid_tau();
         state.speed = speed_k;
         state.time = start.time + interval * (k as f64 / steps as f64);
+        observe(model, state, h, turned);
     }
     // Land exactly on the requested speed.
     state.speed = speed;

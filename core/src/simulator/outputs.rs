@@ -106,46 +106,8 @@ pub struct Readings {
 
 impl<const N: usize, const H: usize, const NL: usize> Simulator<N, H, NL> {
     /// What the probes and rubs read at the present state, for any layout.
-    #[inline(never)]
     pub fn readings(&self) -> Readings {
-        let (model, state) = (&self.model, &self.state);
-        let u = &state.kinematics.displacement;
-        let mut out = Readings::default();
-        for p in &model.layout.probes {
-            let n = p.coordinates.len() as f64;
-            let sum = |k: usize| p.coordinates.iter().map(|&i| u[i as usize + k]).fold(0.0, |a, b| a + b);
-            let mean = if p.coordinates.len() == 2 {
-                // (½(a + b), as the paper rotor's disc outputs have it)
-                let [a, b] = [p.coordinates[0] as usize, p.coordinates[1] as usize];
-                [0.5 * (u[a] + u[b]), 0.5 * (u[a + 1] + u[b + 1])]
-            } else if p.coordinates.len() == 1 {
-                let a = p.coordinates[0] as usize;
-                [u[a], u[a + 1]]
-            } else {
-                [sum(0) / n, sum(1) / n]
-            };
-            let _ = out.probes.push(mean);
-        }
-        // The layout's rubs; those switched off read nothing.
-        let mut active = model.load.rubs.iter().enumerate();
-        let mut next = active.next();
-        for site in &model.layout.rubs {
-            let (force, contact) = match next {
-                Some((r, load)) if load.at == 2 * site.pair as usize && site.enabled => {
-                    next = active.next();
-                    let lambda = if r == 0 && model.load.rub_tolerance.is_finite() { state.multiplier } else { 0.0 };
-                    let normal = load.rub.contact(load.position(u), lambda).normal_force;
-                    // The first rub's force is the step's (the state's); the
-                    // others' are springs, read off their penetration.
-                    let force = if r == 0 { state.contact_force } else { normal };
-                    (force, normal > 0.0 || force > 0.0)
-                }
-                _ => (0.0, false),
-            };
-            let _ = out.rub_force.push(force);
-            let _ = out.rub_contact.push(contact);
-        }
-        out
+        readings(&self.model, &self.state)
     }
 
     /// The outputs at the present state: the paper rotor's
@@ -174,6 +136,48 @@ impl<const N: usize, const H: usize, const NL: usize> Simulator<N, H, NL> {
             drive_torque: self.state.drive_torque,
         }
     }
+}
+
+/// What the probes and rubs of `model` read at `state`.
+#[inline(never)]
+pub(super) fn readings<const N: usize, const H: usize>(model: &Model<H>, state: &State<N>) -> Readings {
+    let u = &state.kinematics.displacement;
+    let mut out = Readings::default();
+    for p in &model.layout.probes {
+        let n = p.coordinates.len() as f64;
+        let sum = |k: usize| p.coordinates.iter().map(|&i| u[i as usize + k]).fold(0.0, |a, b| a + b);
+        let mean = if p.coordinates.len() == 2 {
+            // (½(a + b), as the paper rotor's disc outputs have it)
+            let [a, b] = [p.coordinates[0] as usize, p.coordinates[1] as usize];
+            [0.5 * (u[a] + u[b]), 0.5 * (u[a + 1] + u[b + 1])]
+        } else if p.coordinates.len() == 1 {
+            let a = p.coordinates[0] as usize;
+            [u[a], u[a + 1]]
+        } else {
+            [sum(0) / n, sum(1) / n]
+        };
+        let _ = out.probes.push(mean);
+    }
+    // The layout's rubs; those switched off read nothing.
+    let mut active = model.load.rubs.iter().enumerate();
+    let mut next = active.next();
+    for site in &model.layout.rubs {
+        let (force, contact) = match next {
+            Some((r, load)) if load.at == 2 * site.pair as usize && site.enabled => {
+                next = active.next();
+                let lambda = if r == 0 && model.load.rub_tolerance.is_finite() { state.multiplier } else { 0.0 };
+                let normal = load.rub.contact(load.position(u), lambda).normal_force;
+                // The first rub's force is the step's (the state's); the
+                // others' are springs, read off their penetration.
+                let force = if r == 0 { state.contact_force } else { normal };
+                (force, normal > 0.0 || force > 0.0)
+            }
+            _ => (0.0, false),
+        };
+        let _ = out.rub_force.push(force);
+        let _ = out.rub_contact.push(contact);
+    }
+    out
 }
 
 /// `a + b`, or `b` where there is no `a` yet (a sum of terms bit for bit

@@ -1,0 +1,169 @@
+//! The indicators of a window of `n` whole revolutions, and their
+//! conventions.
+//!
+//! * **Vectors** (½X, 1X, 2X, 3X of each probe's x and y): the signal is
+//!   `v(θ) = a_0 + Σ_k A_k cos(kθ − φ_k)` in the rotor angle `θ`, whose
+//!   zero is the keyphasor. `A_k` is the amplitude, m, **zero to peak**;
+//!   `φ_k ∈ [0, 2π)` the **phase lag**, rad: the angle the rotor turns
+//!   from the keyphasor to the order's positive peak (for ½X the
+//!   keyphasor of the even revolutions, counted from the monitor's
+//!   start). This is the lag a monitor displays (Bently's convention),
+//!   measured per probe direction, x and y. Over whole revolutions the
+//!   sums are exact for a steady signal (module `sums`). While the speed
+//!   changes the vector changes with it, `X(θ)`; a window of `n`
+//!   revolutions reads `(1/πn) ∫ x e^{−iθ} dθ`, which differs from the
+//!   vector at the window's middle by
+//!   `(2πn)² X''/24 + i (X̄(end) − X̄(start))/(4πn) + …`: the window's mean
+//!   against its middle, and the image of the signal's conjugate
+//!   component (a vector that changes by 10 % across an 8-revolution
+//!   window is read within 0.1 % of it: docs/monitoring.md).
+//! * **Direct**: the peak-to-peak of x and of y over the window, m (the
+//!   `S_(p-p)` of ISO 20816-1 / ISO 7919-1), largest sample less smallest.
+//! * **Smax**: the largest distance of the probe's position from its mean
+//!   position over the window, m (ISO 7919-1's `S_max` from two orthogonal
+//!   probes, zero to peak). Each revolution's distances are measured from
+//!   the window's mean as that revolution began.
+//! * **Gap**: the mean position, x and y, m (`a_0`: the mean in angle).
+//! * **Forward and backward 1X**: the radii of the 1X orbit's forward
+//!   (with the spin, `x` towards `y`) and backward circles: with the
+//!   complex vectors `X = A cos φ − i A sin φ` of x and `Y` of y,
+//!   `r_f = |X + iY|/2`, `r_b = |X̄ + iȲ|/2` (the full spectrum's 1X and
+//!   −1X lines). `r_b > r_f` is a reverse whirl.
+//! * **Journals**: each film journal's mean position relative to its
+//!   housing `ē`, as the eccentricity ratio `ε = |ē|/c` and the attitude
+//!   angle `ψ`, rad: the angle from the load line (gravity, −y) to `ē`,
+//!   positive in the direction of rotation (−y towards +x),
+//!   `ψ = atan2(ē_x, −ē_y)`.
+//! * **Faults**: each rub's fraction of the window's time in contact and
+//!   the contacts that began in it; each pedestal's fraction of the time
+//!   lifted from its seat.
+//! * **Speed**: the window's mean, `2π n / T`, rad/s.
+
+use heapless::Vec;
+
+use super::{wrap, Monitor, ProbeSums, TAU};
+use crate::layout::{MAX_BEARINGS, MAX_PEDESTALS, MAX_RUBS};
+
+/// An order's vector: amplitude (m, zero to peak) and phase lag (rad,
+/// `[0, 2π)`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Vector {
+    /// m, zero to peak.
+    pub amplitude: f64,
+    /// rad, the lag from the keyphasor to the positive peak, `[0, 2π)`.
+    pub phase: f64,
+}
+
+/// One probe direction's indicators.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Axis {
+    /// Mean position, m.
+    pub gap: f64,
+    /// Peak-to-peak, m.
+    pub direct: f64,
+    /// ½X, 1X, 2X, 3X ([`super::ORDERS`]).
+    pub orders: [Vector; 4],
+}
+
+impl Axis {
+    /// The 1X vector.
+    pub fn once(&self) -> Vector {
+        self.orders[1]
+    }
+}
+
+/// One probe's indicators.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ProbeIndicators {
+    /// x and y.
+    pub axes: [Axis; 2],
+    /// m, zero to peak.
+    pub smax: f64,
+    /// 1X forward whirl radius, m.
+    pub forward: f64,
+    /// 1X backward whirl radius, m.
+    pub backward: f64,
+}
+
+/// A film journal's position in its bearing.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Journal {
+    /// Mean position relative to the housing, m.
+    pub position: [f64; 2],
+    /// `ε = |ē|/c`.
+    pub eccentricity: f64,
+    /// `ψ`, rad, in `(−π, π]`.
+    pub attitude: f64,
+}
+
+/// The indicators of the window (module docs).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Indicators<const C: usize> {
+    /// Whole revolutions summed.
+    pub revolutions: usize,
+    /// Mean speed, rad/s.
+    pub speed: f64,
+    /// Each probe's.
+    pub probes: Vec<ProbeIndicators, C>,
+    /// Each film journal's.
+    pub journals: Vec<Journal, MAX_BEARINGS>,
+    /// Each rub's fraction of the time in contact.
+    pub contact: Vec<f64, MAX_RUBS>,
+    /// Each rub's contacts begun.
+    pub impacts: Vec<u16, MAX_RUBS>,
+    /// Each pedestal's fraction of the time lifted from its seat.
+    pub lift: Vec<f64, MAX_PEDESTALS>,
+}
+
+/// A probe's indicators from its window sums over `n` revolutions.
+fn probe(p: &ProbeSums<f64>, n: f64) -> ProbeIndicators {
+    let axis = |a: usize| {
+        let t = &p.terms[a];
+        let orders = core::array::from_fn(|k| {
+            let (c, s) = (t[1 + 2 * k] / (core::f64::consts::PI * n), t[2 + 2 * k] / (core::f64::consts::PI * n));
+            Vector { amplitude: libm::hypot(c, s), phase: wrap(libm::atan2(s, c), TAU) }
+        });
+        Axis { gap: t[0] / (TAU * n), direct: p.max[a] - p.min[a], orders }
+    };
+    let axes = [axis(0), axis(1)];
+    // 1X: a = A cos φ, b = A sin φ of x and y.
+    let ab = |a: &Axis| {
+        let v = a.once();
+        (v.amplitude * libm::cos(v.phase), v.amplitude * libm::sin(v.phase))
+    };
+    let ((ax, bx), (ay, by)) = (ab(&axes[0]), ab(&axes[1]));
+    ProbeIndicators {
+        axes,
+        smax: p.smax,
+        forward: 0.5 * libm::hypot(ax + by, ay - bx),
+        backward: 0.5 * libm::hypot(ax - by, ay + bx),
+    }
+}
+
+/// The indicators of the `n` revolutions the monitor keeps.
+pub(super) fn from_sums<const C: usize, const R: usize>(m: &Monitor<C, R>, n: usize) -> Indicators<C> {
+    let mut out = Indicators::<C> { revolutions: n, ..Default::default() };
+    if n == 0 {
+        // Nothing summed yet: every indicator 0.
+        out.probes.extend((0..m.channels.probes).map(|_| ProbeIndicators::default()));
+        out.journals.extend(m.channels.clearances.iter().map(|_| Journal::default()));
+        out.contact.extend((0..m.channels.rubs).map(|_| 0.0));
+        out.impacts.extend((0..m.channels.rubs).map(|_| 0));
+        out.lift.extend((0..m.channels.pedestals).map(|_| 0.0));
+        return out;
+    }
+    let (t, nf) = (&m.totals, n as f64);
+    out.speed = if t.duration > 0.0 { TAU * nf / t.duration } else { 0.0 };
+    out.probes.extend(t.probes[..m.channels.probes].iter().map(|p| probe(p, nf)));
+    for (j, c) in m.channels.clearances.iter().enumerate() {
+        let e = [t.journals[j][0] / (TAU * nf), t.journals[j][1] / (TAU * nf)];
+        let size = libm::hypot(e[0], e[1]);
+        let attitude = if size > 0.0 { libm::atan2(e[0], -e[1]) } else { 0.0 };
+        let _ = out.journals.push(Journal { position: e, eccentricity: size / c, attitude });
+    }
+    let fraction = |time: f64| if t.duration > 0.0 { time / t.duration } else { 0.0 };
+    out.contact.extend(t.contact[..m.channels.rubs].iter().map(|&x| fraction(x)));
+    out.impacts.extend(t.impacts[..m.channels.rubs].iter().copied());
+    out.lift.extend(t.lift[..m.channels.pedestals].iter().map(|&x| fraction(x)));
+    out
+}

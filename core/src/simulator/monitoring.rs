@@ -1,0 +1,103 @@
+//! The simulator fed to a monitor ([`crate::monitor`]): what it watches on
+//! this rotor, and a step that samples it at every internal step.
+
+use heapless::Vec;
+
+use super::load::BearingForce;
+use super::outputs::readings;
+use super::{drive, Model, Simulator, StepError};
+use crate::layout::{MAX_BEARINGS, MAX_PEDESTALS, MAX_RUBS};
+use crate::monitor::{AlarmSettings, Channels, Monitor, MonitorError, Sample};
+use crate::state::State;
+
+impl<const N: usize, const H: usize, const NL: usize> Simulator<N, H, NL> {
+    /// What a monitor of this rotor watches: its probes, its film
+    /// journals (each bearing with an oil film, in the layout's order),
+    /// its rubs and its pedestals.
+    pub fn channels(&self) -> Channels {
+        let model = &self.model;
+        let mut clearances = Vec::new();
+        for b in &model.load.bearings {
+            if let BearingForce::Film(film) = b.law {
+                let _ = clearances.push(film.clearance);
+            }
+        }
+        Channels {
+            probes: model.layout.probes.len(),
+            clearances,
+            rubs: model.layout.rubs.len(),
+            pedestals: model.load.supports.len(),
+        }
+    }
+
+    /// A monitor of this rotor over windows of `window` revolutions with
+    /// the alarms `settings`, its first sample the present state.
+    pub fn monitor<const C: usize, const R: usize>(
+        &self,
+        window: usize,
+        settings: AlarmSettings,
+    ) -> Result<Monitor<C, R>, MonitorError> {
+        let mut monitor = Monitor::new(self.channels(), window, settings, self.state.rotor_angle)?;
+        sample(&self.model, &self.state, 0.0, 0.0, &mut monitor)?;
+        Ok(monitor)
+    }
+
+    /// [`Simulator::step`], the monitor sampling every internal step. On
+    /// an error the state is left as it was and the monitor starts again
+    /// from it (its samples since would belong to a motion that did not
+    /// happen).
+    pub fn step_monitored<const C: usize, const R: usize>(
+        &mut self,
+        interval: f64,
+        speed: f64,
+        monitor: &mut Monitor<C, R>,
+    ) -> Result<(), StepError> {
+        if *monitor.channels() != self.channels() {
+            return Err(StepError::Monitor(MonitorError::Sample));
+        }
+        let Self { model, engine, state, last_stats, .. } = self;
+        let result = drive::<N, H, NL>(model, engine, state, last_stats, interval, speed, &mut |m, s, h, turned| {
+            // (the channels match: a sample cannot be refused)
+            let _ = sample(m, s, h, turned, monitor);
+        });
+        if result.is_err() {
+            monitor.restart(self.state.rotor_angle);
+            let _ = sample(&self.model, &self.state, 0.0, 0.0, monitor);
+        }
+        result
+    }
+}
+
+/// Samples `state` of `model` into `monitor`: the step was `h` s long and
+/// turned the rotor by `turned` rad.
+fn sample<const N: usize, const H: usize, const C: usize, const R: usize>(
+    model: &Model<H>,
+    state: &State<N>,
+    h: f64,
+    turned: f64,
+    monitor: &mut Monitor<C, R>,
+) -> Result<(), MonitorError> {
+    let r = readings(model, state);
+    let u = &state.kinematics.displacement;
+    let mut journals: Vec<[f64; 2], MAX_BEARINGS> = Vec::new();
+    for b in &model.load.bearings {
+        if let BearingForce::Film(_) = b.law {
+            let (j, p) = (b.journal, b.housing);
+            let housing = p.map_or([0.0; 2], |p| [u[p], u[p + 1]]);
+            let _ = journals.push([u[j] - housing[0], u[j + 1] - housing[1]]);
+        }
+    }
+    let mut lifted: Vec<bool, MAX_PEDESTALS> = Vec::new();
+    for j in 0..model.load.supports.len() {
+        let _ = lifted.push(u[model.load.pedestal_base + 2 * j + 1] > 0.0);
+    }
+    let contacts: Vec<bool, MAX_RUBS> = r.rub_contact;
+    monitor.sample(&Sample {
+        time_step: h,
+        angle_step: turned,
+        probes: &r.probes,
+        journals: &journals,
+        contacts: &contacts,
+        lifted: &lifted,
+    })
+}
