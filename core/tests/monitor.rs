@@ -322,3 +322,47 @@ fn alarms_follow_the_levels_with_delay_and_dead_band() {
     let want: Vec<(bool, bool)> = (0..profile.len()).map(|r| ((4..16).contains(&r), (7..12).contains(&r))).collect();
     assert_eq!(states, want);
 }
+
+/// A monitor saved as bytes mid-run and read into another continues bit
+/// for bit (with the simulator's own state), and a byte form of another
+/// window, cut short or holding a NaN is refused.
+#[test]
+fn a_saved_monitor_continues_bit_for_bit() {
+    use rotorbed_core::params::RPM;
+    use rotorbed_core::{Parameters, Simulator};
+    let omega = 3000.0 * RPM;
+    let params = Parameters { initial_speed: omega, ..Parameters::default() };
+    let mut a = Simulator::new(params).unwrap();
+    let mut ma: Monitor<8, 16> = a.monitor(8, AlarmSettings::default()).unwrap();
+    a.step_monitored(0.23, omega, &mut ma).unwrap();
+    let mut bytes = vec![0; ma.byte_len()];
+    ma.write_bytes(&mut bytes).unwrap();
+    let state = a.state();
+    let mut b = Simulator::new(params).unwrap();
+    let mut mb: Monitor<8, 16> = b.monitor(8, AlarmSettings::default()).unwrap();
+    b.set_state(state);
+    mb.read_bytes(&bytes).unwrap();
+    for _ in 0..50 {
+        a.step_monitored(0.01, omega, &mut ma).unwrap();
+        b.step_monitored(0.01, omega, &mut mb).unwrap();
+    }
+    assert!(ma.ready());
+    assert_eq!(ma.indicators(), mb.indicators());
+    assert_eq!(ma.alarms(), mb.alarms());
+    assert_eq!(ma.revolutions(), mb.revolutions());
+    let mut again = vec![0; mb.byte_len()];
+    let mut first = vec![0; ma.byte_len()];
+    ma.write_bytes(&mut first).unwrap();
+    mb.write_bytes(&mut again).unwrap();
+    assert_eq!(first, again, "the same state writes the same bytes");
+
+    let mut other: Monitor<8, 16> = b.monitor(4, AlarmSettings::default()).unwrap();
+    assert!(other.read_bytes(&bytes).is_err(), "another window");
+    assert!(mb.read_bytes(&bytes[..bytes.len() - 1]).is_err(), "cut short");
+    let mut nan = bytes.clone();
+    // (the angle, after the header, the kept count and a flag)
+    nan[16 + 5..16 + 13].copy_from_slice(&f64::NAN.to_le_bytes());
+    let before = mb.indicators();
+    assert!(mb.read_bytes(&nan).is_err(), "a NaN");
+    assert_eq!(mb.indicators(), before, "a refused form leaves the monitor as it was");
+}

@@ -125,8 +125,8 @@ impl AlarmSettings {
 /// crossed the other way.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Relay {
-    on: bool,
-    count: u16,
+    pub(super) on: bool,
+    pub(super) count: u16,
 }
 
 impl Relay {

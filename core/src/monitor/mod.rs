@@ -25,6 +25,7 @@ use heapless::Deque;
 use crate::layout::{MAX_BEARINGS, MAX_PEDESTALS, MAX_RUBS};
 
 pub mod alarm;
+mod bytes;
 pub mod indicators;
 mod sums;
 
@@ -99,6 +100,8 @@ pub enum MonitorError {
     /// A sample's lists are not the lengths of the channels, or its steps
     /// are not finite.
     Sample,
+    /// A byte form refused: what is wrong with it.
+    State(&'static str),
 }
 
 impl core::fmt::Display for MonitorError {
@@ -112,6 +115,7 @@ impl core::fmt::Display for MonitorError {
             Self::Clearance => write!(f, "a film journal's clearance is not a positive number"),
             Self::Alarm(why) => write!(f, "alarm settings: {why}"),
             Self::Sample => write!(f, "a sample does not match the monitor's channels or its steps are not finite"),
+            Self::State(what) => write!(f, "a saved monitor refused: {what}"),
         }
     }
 }
@@ -216,6 +220,14 @@ struct Point<const C: usize> {
 }
 
 impl<const C: usize> Point<C> {
+    const EMPTY: Self = Self {
+        probes: [[0.0; 2]; C],
+        journals: [[0.0; 2]; MAX_BEARINGS],
+        contacts: [0.0; MAX_RUBS],
+        lifted: [0.0; MAX_PEDESTALS],
+        basis: [0.0; TERMS],
+    };
+
     /// The point a fraction `t` of the way from `self` to `b`, at the
     /// basis `basis`.
     fn towards(&self, b: &Self, t: f64, basis: Basis) -> Self {
@@ -335,13 +347,7 @@ impl<const C: usize, const R: usize> Monitor<C, R> {
         if !(fits && s.time_step.is_finite() && s.angle_step.is_finite() && s.time_step >= 0.0) {
             return Err(MonitorError::Sample);
         }
-        let mut point = Point {
-            probes: [[0.0; 2]; C],
-            journals: [[0.0; 2]; MAX_BEARINGS],
-            contacts: [0.0; MAX_RUBS],
-            lifted: [0.0; MAX_PEDESTALS],
-            basis: [0.0; TERMS],
-        };
+        let mut point = Point::EMPTY;
         point.probes[..s.probes.len()].copy_from_slice(s.probes);
         point.journals[..s.journals.len()].copy_from_slice(s.journals);
         for (a, &b) in point.contacts.iter_mut().zip(s.contacts) {
@@ -439,10 +445,7 @@ impl<const C: usize, const R: usize> Monitor<C, R> {
             }
             let _ = self.ring.push_back(self.present.narrow());
             self.completed = self.completed.saturating_add(1);
-            self.totals = Record::EMPTY;
-            for r in self.ring.iter() {
-                self.totals.add(r);
-            }
+            self.resum();
             let n = self.ring.len() as f64;
             for i in 0..self.channels.probes {
                 let t = &self.totals.probes[i].terms;
@@ -455,6 +458,14 @@ impl<const C: usize, const R: usize> Monitor<C, R> {
         }
         self.present = Record::EMPTY;
         self.whole = true;
+    }
+
+    /// The window's sums, of the kept revolutions.
+    fn resum(&mut self) {
+        self.totals = Record::EMPTY;
+        for r in self.ring.iter() {
+            self.totals.add(r);
+        }
     }
 
     /// Whether the window is full (the indicators are of `window` whole
