@@ -230,7 +230,9 @@ fn generated(image: &Image, shaft: &[f64], discs: [usize; 4], path: &std::path::
                 bits(f.viscosity),
                 bits(f.wall_stiffness)
             ),
-            BearingLaw::Linear { first, count } => format!("BearingLaw::Linear {{ first: {first}, count: {count} }}"),
+            BearingLaw::Linear { first, count, interpolation } => {
+                format!("BearingLaw::Linear {{ first: {first}, count: {count}, interpolation: Interpolation::{interpolation:?} }}")
+            }
         };
         let _ = writeln!(
             w,

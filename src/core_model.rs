@@ -18,14 +18,17 @@ use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 use rotorbed_core::forces::looseness::Looseness;
 use rotorbed_core::forces::oil_film::ShortBearing;
 use rotorbed_core::forces::rub::Rub;
-use rotorbed_core::layout::{self, Bearing, BearingLaw as CoreLaw, CasingCentre as CoreCentre, Coefficients, Layout};
+use rotorbed_core::layout::{
+    self, Bearing, BearingLaw as CoreLaw, CasingCentre as CoreCentre, Coefficients, Interpolation as CoreInterpolation,
+    Layout,
+};
 use rotorbed_core::layout::{Pedestal as CorePedestal, Probe, RubSite, Unbalance};
 use rotorbed_core::params::Parameters;
 use rotorbed_core::{RotorModel, Simulator};
 
 use crate::full::FullShaft;
 use crate::reduction::Reduction;
-use crate::rotor::{BearingLaw, CasingCentre, Damping, ProbeAt, Rotor};
+use crate::rotor::{BearingLaw, CasingCentre, Damping, Interpolation, ProbeAt, Rotor};
 
 /// Shaft pairs of the compiled general simulator.
 pub const H_MAX: usize = rotorbed_core::simulator::GENERAL_PAIRS;
@@ -253,7 +256,7 @@ fn build<const HM: usize>(
     for b in &rotor.bearings {
         let law = match &b.law {
             BearingLaw::Film(film) => CoreLaw::Film(ShortBearing::from(film)),
-            BearingLaw::Linear { table, .. } => {
+            BearingLaw::Linear { table, interpolation } => {
                 let first = coefficients.len();
                 for c in table {
                     coefficients
@@ -262,7 +265,12 @@ fn build<const HM: usize>(
                             sizes_error("rows of linear coefficients", first + table.len(), layout::MAX_COEFFICIENTS)
                         })?;
                 }
-                CoreLaw::Linear { first: byte(first), count: byte(table.len()) }
+                let interpolation = match interpolation {
+                    Interpolation::Linear => CoreInterpolation::Linear,
+                    Interpolation::RossLinear => CoreInterpolation::LinearExtended,
+                    Interpolation::RossPchip => CoreInterpolation::Pchip,
+                };
+                CoreLaw::Linear { first: byte(first), count: byte(table.len()), interpolation }
             }
         };
         let journal = nonlinear.iter().position(|&n| n == b.node).expect("a bearing's node is nonlinear");

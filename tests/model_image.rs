@@ -104,3 +104,35 @@ fn a_broken_image_is_refused_with_what_is_wrong() {
     let mut model = Box::new(RotorModel::<H_MAX> { ..*core_model(&rotor("overhung.toml"), &run()).unwrap().rotor });
     assert!(matches!(decoded.shaft_into(&mut model), Err(ImageError::Size { .. })));
 }
+
+/// A rotor's linear bearings go into the image with their tables' rule
+/// (ROSS's pchip and linear ones here): decoded, the same layout. A rule
+/// code that is none, speeds out of order or a coefficient not finite are
+/// refused.
+#[test]
+fn a_tables_rule_goes_into_the_image_and_bad_tables_are_refused() {
+    let ross = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/ross/tapered_three_bearing.toml");
+    let r = Rotor::from_file(&ross).unwrap();
+    let bytes = image(&r, &run(), ImageSizes::Padded).unwrap();
+    let decoded = Image::decode(&bytes).unwrap();
+    let direct = with_big_stack(move || core_model(&r, &run()).unwrap().layout);
+    assert_eq!(decoded.layout, direct);
+    // Bearing 0: on the ground (255), linear (1), rows 0..6, pchip (2).
+    let at = bytes.windows(5).position(|w| w == [255, 1, 0, 6, 2]).expect("bearing 0's law in the image") + 4;
+    let mut bad = bytes.clone();
+    bad[at] = 3;
+    assert_eq!(Image::decode(&bad).unwrap_err(), ImageError::Invalid("layout"));
+    let with = |old: f64, new: f64| {
+        let at = bytes.windows(8).position(|w| w == old.to_le_bytes()).expect("the value in the image");
+        let mut bad = bytes.clone();
+        bad[at..at + 8].copy_from_slice(&new.to_le_bytes());
+        Image::decode(&bad).unwrap_err()
+    };
+    for (old, new, requirement) in [(150.0, 400.0, "above the speed of the row before"), (1.9e7, f64::NAN, "finite")] {
+        let e = with(old, new);
+        assert!(
+            matches!(e, ImageError::Element(l) if l.field == "coefficients" && l.requirement == requirement),
+            "{old} -> {new}: {e}"
+        );
+    }
+}

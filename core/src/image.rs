@@ -4,7 +4,7 @@
 //! `resources/` when it is instantiated, and the firmware's build from a
 //! file, so that neither reduces a rotor nor needs the harness.
 //!
-//! ## Format (version 1)
+//! ## Format (version 2)
 //! Little-endian throughout; `f64` as IEEE-754 bits, counts and indices as
 //! `u32` or `u8` as written below, strings as a `u8` length and UTF-8.
 //!
@@ -12,7 +12,7 @@
 //! |---|---|
 //! | header | `RBIM`, version `u32`, shaft pairs `h` `u32` |
 //! | shaft | `M_h`, `K_h`, `G_h` (`h × h`, column-major), weight per g (`h`), Rayleigh ω (2), `I_p`, disc pairs (4 × `u32`) |
-//! | layout | nonlinear pairs `u8`; bearings, coefficient rows, pedestals, rubs, rub tolerance, unbalance groups, probes (each list a `u8` count, then its items, fields in declaration order) |
+//! | layout | nonlinear pairs `u8`; bearings, coefficient rows, pedestals, rubs, rub tolerance, unbalance groups, probes (each list a `u8` count, then its items, fields in declaration order; a linear bearing's `interpolation` a `u8`, [`Interpolation::code`]) |
 //! | parameters | count `u8`, then (name, `f64`) of every real parameter; count `u8`, then (name, `u8`) of every Boolean one |
 //! | names | the rotor's name, then one per probe, rub, bearing, pedestal and unbalance group, in the layout's orders |
 //! | directions | a `u8` a probe: bit 0 it reads x, bit 1 y |
@@ -30,15 +30,15 @@ use crate::forces::looseness::Looseness;
 use crate::forces::oil_film::ShortBearing;
 use crate::forces::rub::Rub;
 use crate::layout::{
-    Bearing, BearingLaw, CasingCentre, Coefficients, ElementKind, Layout, LayoutError, Pedestal, Probe, RubSite,
-    Unbalance,
+    Bearing, BearingLaw, CasingCentre, Coefficients, ElementKind, Interpolation, Layout, LayoutError, Pedestal, Probe,
+    RubSite, Unbalance,
 };
 use crate::params::{ParamError, Parameters, BOOLEAN_PARAMETERS, REAL_PARAMETERS};
 use crate::RotorModel;
 
 const MAGIC: [u8; 4] = *b"RBIM";
 /// The format's version.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 
 /// Why bytes are not a model image.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -379,10 +379,11 @@ impl<'o> Writer<'o> {
                         .into_iter()
                         .for_each(|v| self.f64(v));
                 }
-                BearingLaw::Linear { first, count } => {
+                BearingLaw::Linear { first, count, interpolation } => {
                     self.u8(1);
                     self.u8(first);
                     self.u8(count);
+                    self.u8(interpolation.code());
                 }
             }
         }
@@ -531,7 +532,11 @@ fn read_layout(r: &mut Reader) -> Result<Layout, ImageError> {
                 viscosity: r.f64()?,
                 wall_stiffness: r.f64()?,
             }),
-            1 => BearingLaw::Linear { first: r.u8()?, count: r.u8()? },
+            1 => {
+                let (first, count) = (r.u8()?, r.u8()?);
+                let interpolation = Interpolation::from_code(r.u8()?).ok_or(ImageError::Invalid("layout"))?;
+                BearingLaw::Linear { first, count, interpolation }
+            }
             _ => return Err(ImageError::Invalid("layout")),
         };
         push(&mut l.bearings, Bearing { journal, pedestal, law });

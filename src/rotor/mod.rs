@@ -90,9 +90,9 @@ pub struct Coefficients {
 
 /// How a bearing's coefficients vary between the speeds of its table.
 ///
-/// The core, stepping in time, interpolates every table linearly between
-/// its speeds and holds its ends ([`Interpolation::Linear`]); the linear
-/// models (`modes`, `campbell`, `validate`) follow the table's own rule.
+/// The linear models (`modes`, `campbell`, `validate`) and the core's time
+/// step (`rotorbed_core::layout::coefficients_in`, the same rule computed
+/// without the heap) follow it alike.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Interpolation {
     /// Linear between the speeds, held beyond the ends.
@@ -193,9 +193,9 @@ pub enum BearingLaw {
 }
 
 impl BearingLaw {
-    /// The linear coefficients at `speed` (rad/s): linear interpolation
-    /// between the table's speeds, the end values held beyond them.
-    /// `None` for a film (its coefficients come from linearising it).
+    /// The linear coefficients at `speed` (rad/s), by the table's
+    /// [`Interpolation`] between and beyond its speeds. `None` for a film
+    /// (its coefficients come from linearising it).
     pub fn coefficients_at(&self, speed: f64) -> Option<Coefficients> {
         let BearingLaw::Linear { table, interpolation } = self else { return None };
         let (first, last) = (table[0], table[table.len() - 1]);

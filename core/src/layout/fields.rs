@@ -287,7 +287,7 @@ impl Layout {
             }
         }
         for (index, b) in self.bearings.iter().enumerate() {
-            if let BearingLaw::Linear { first, count } = b.law {
+            if let BearingLaw::Linear { first, count, .. } = b.law {
                 let rows = &self.coefficients[first as usize..(first + count) as usize];
                 for (k, row) in rows.iter().enumerate() {
                     let values = [row.stiffness, row.damping].into_iter().flatten().flatten();
@@ -338,7 +338,7 @@ impl Layout {
                     && b.pedestal.is_none_or(|j| (j as usize) < q)
                     && match b.law {
                         BearingLaw::Film(_) => true,
-                        BearingLaw::Linear { first, count } => {
+                        BearingLaw::Linear { first, count, .. } => {
                             count > 0 && first as usize + count as usize <= self.coefficients.len()
                         }
                     }

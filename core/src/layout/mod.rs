@@ -55,7 +55,7 @@ impl Capacities {
         rubs: 2,
         unbalances: 4,
         unbalance_nodes: 8,
-        coefficients: 8,
+        coefficients: 16,
         probes: 8,
         probe_nodes: 4,
     };
@@ -128,13 +128,15 @@ pub enum BearingLaw {
     /// The short-bearing oil film with its wall.
     Film(ShortBearing),
     /// Linear coefficients: rows `first .. first + count` of
-    /// [`Layout::coefficients`], ascending in speed, interpolated linearly
-    /// between and held beyond the ends.
+    /// [`Layout::coefficients`], ascending in speed, between and beyond
+    /// which `interpolation` gives them ([`coefficients_in`]).
     Linear {
         /// First row.
         first: u8,
         /// Rows.
         count: u8,
+        /// The rule between and beyond the rows.
+        interpolation: Interpolation,
     },
 }
 
@@ -279,29 +281,8 @@ impl Layout {
     };
 }
 
-/// The coefficients of a table (ascending in speed) at `speed` (rad/s):
-/// linear between its speeds, held beyond its ends.
-pub fn coefficients_in(table: &[Coefficients], speed: f64) -> Coefficients {
-    let (a, b) = (table[0], table[table.len() - 1]);
-    if speed <= a.speed || table.len() == 1 {
-        return Coefficients { speed, ..a };
-    }
-    if speed >= b.speed {
-        return Coefficients { speed, ..b };
-    }
-    let mut k = 0;
-    while table[k + 1].speed < speed {
-        k += 1;
-    }
-    let (a, b) = (table[k], table[k + 1]);
-    let t = (speed - a.speed) / (b.speed - a.speed);
-    let mix = |x: [[f64; 2]; 2], y: [[f64; 2]; 2]| {
-        let m = |i: usize, j: usize| x[i][j] + t * (y[i][j] - x[i][j]);
-        [[m(0, 0), m(0, 1)], [m(1, 0), m(1, 1)]]
-    };
-    Coefficients { speed, stiffness: mix(a.stiffness, b.stiffness), damping: mix(a.damping, b.damping) }
-}
-
 mod fields;
+mod table;
 
 pub use fields::{ElementField, ElementKind, ElementSwitch, LayoutError, ELEMENT_FIELDS, ELEMENT_SWITCHES};
+pub use table::{coefficients_in, pchip_slope, Interpolation};

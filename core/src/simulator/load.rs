@@ -10,7 +10,7 @@ use crate::forces::looseness::Looseness;
 use crate::forces::oil_film::ShortBearing;
 use crate::forces::rub::Rub;
 use crate::forces::ForceTangent;
-use crate::layout::{Coefficients, MAX_BEARINGS, MAX_COEFFICIENTS, MAX_PEDESTALS, MAX_RUBS};
+use crate::layout::{Coefficients, Interpolation, MAX_BEARINGS, MAX_COEFFICIENTS, MAX_PEDESTALS, MAX_RUBS};
 use crate::stepper::{NonlinearForce, NonlinearLoad};
 
 /// The nonlinear coordinates' entries of a model-layout vector (they come
@@ -24,8 +24,8 @@ pub(super) fn nonlinear<const N: usize, const NL: usize>(v: &SVector<f64, N>) ->
 pub(crate) enum BearingForce {
     /// The short-bearing film.
     Film(ShortBearing),
-    /// Linear coefficients: rows of [`RotorLoad::coefficients`].
-    Linear { first: u8, count: u8 },
+    /// Linear coefficients: rows of [`RotorLoad::coefficients`] and their rule.
+    Linear { first: u8, count: u8, interpolation: Interpolation },
 }
 
 /// A bearing between the journal at nonlinear coordinate `journal` (x; y
@@ -104,8 +104,9 @@ impl RotorLoad {
     }
 
     /// The linear bearing's coefficients at `speed`.
-    fn coefficients_at(&self, first: u8, count: u8, speed: f64) -> Coefficients {
-        crate::layout::coefficients_in(&self.coefficients[first as usize..(first + count) as usize], speed)
+    fn coefficients_at(&self, first: u8, count: u8, interpolation: Interpolation, speed: f64) -> Coefficients {
+        let rows = &self.coefficients[first as usize..(first + count) as usize];
+        crate::layout::coefficients_in(rows, interpolation, speed)
     }
 
     /// Visits every law at positions `q`, velocities `w` with its force and
@@ -135,8 +136,8 @@ impl RotorLoad {
                         ForceTangent { force: film.force(x, v, speed), ..ForceTangent::ZERO }
                     }
                 }
-                BearingForce::Linear { first, count } => {
-                    let c = self.coefficients_at(first, count, speed);
+                BearingForce::Linear { first, count, interpolation } => {
+                    let c = self.coefficients_at(first, count, interpolation, speed);
                     let (k, d) = (c.stiffness, c.damping);
                     let force = [0, 1].map(|r| -(k[r][0] * x[0] + k[r][1] * x[1] + d[r][0] * v[0] + d[r][1] * v[1]));
                     let neg = |m: [[f64; 2]; 2]| [[-m[0][0], -m[0][1]], [-m[1][0], -m[1][1]]];

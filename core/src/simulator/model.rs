@@ -208,7 +208,9 @@ impl<const H: usize> Model<H> {
         for b in &layout.bearings {
             let law = match b.law {
                 BearingLaw::Film(film) => BearingForce::Film(film),
-                BearingLaw::Linear { first, count } => BearingForce::Linear { first, count },
+                BearingLaw::Linear { first, count, interpolation } => {
+                    BearingForce::Linear { first, count, interpolation }
+                }
             };
             let housing = b.pedestal.map(|j| pedestal_base + 2 * j as usize);
             // (The layout's capacities are the load's.)
