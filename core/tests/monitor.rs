@@ -324,8 +324,9 @@ fn alarms_follow_the_levels_with_delay_and_dead_band() {
 }
 
 /// A monitor saved as bytes mid-run and read into another continues bit
-/// for bit (with the simulator's own state), and a byte form of another
-/// window, cut short or holding a NaN is refused.
+/// for bit (with the simulator's own state); one of another window is
+/// read with the revolutions that window holds; a byte form of another
+/// capacity, cut short or holding a NaN is refused.
 #[test]
 fn a_saved_monitor_continues_bit_for_bit() {
     use rotorbed_core::params::RPM;
@@ -356,8 +357,14 @@ fn a_saved_monitor_continues_bit_for_bit() {
     mb.write_bytes(&mut again).unwrap();
     assert_eq!(first, again, "the same state writes the same bytes");
 
+    // A monitor of another window keeps the last revolutions it holds.
     let mut other: Monitor<8, 16> = b.monitor(4, AlarmSettings::default()).unwrap();
-    assert!(other.read_bytes(&bytes).is_err(), "another window");
+    other.read_bytes(&first).unwrap();
+    assert!(other.ready() && other.revolutions() == ma.revolutions());
+    let wide: Monitor<8, 32> = b.monitor(8, AlarmSettings::default()).unwrap();
+    let mut narrow_bytes = vec![0; wide.byte_len()];
+    wide.write_bytes(&mut narrow_bytes).unwrap();
+    assert!(mb.read_bytes(&narrow_bytes).is_err(), "another capacity");
     assert!(mb.read_bytes(&bytes[..bytes.len() - 1]).is_err(), "cut short");
     let mut nan = bytes.clone();
     // (the angle, after the header, the kept count and a flag)

@@ -25,6 +25,7 @@ pub mod fmi2;
 pub mod fmi3;
 pub mod instance;
 pub mod model;
+pub mod monitor;
 #[cfg(feature = "package")]
 pub mod package;
 pub mod rotor_file;

@@ -33,14 +33,17 @@ pub fn speed_input<M: Model<Inputs = Inputs>>(vr: u32) -> Variable<M> {
     }
 }
 
-/// Steps `sim` by `h` s from `speed` (rad/s) at `rate` (rad/s²);
-/// `finite(sim)` says whether its outputs after the step are finite.
+/// Steps `sim` by `h` s from `speed` (rad/s) at `rate` (rad/s²) with
+/// `step` (`Simulator::step_from` or its monitored form, given the
+/// simulator, `h`, the start and the end speed); `finite(sim)` says
+/// whether its outputs after the step are finite.
 pub fn speed_step<const N: usize, const H: usize, const NL: usize>(
     sim: &mut Simulator<N, H, NL>,
     h: f64,
     speed: f64,
     rate: f64,
     finite: impl Fn(&Simulator<N, H, NL>) -> bool,
+    step: impl FnOnce(&mut Simulator<N, H, NL>, f64, f64, f64) -> Result<(), StepError>,
 ) -> Result<(), StepFailure> {
     let end = speed + rate * h;
     if !end.is_finite() {
@@ -49,7 +52,7 @@ pub fn speed_step<const N: usize, const H: usize, const NL: usize>(
         )));
     }
     let before = sim.state();
-    match sim.step_from(h, speed, end) {
+    match step(sim, h, speed, end) {
         Ok(()) if finite(sim) => Ok(()),
         Ok(()) => {
             sim.set_state(before);

@@ -79,6 +79,15 @@ def simulate_cli(rotor, tmp_path, rpm, duration, rate):
     return rows
 
 
+RAW_FIELDS = {"x", "y", "normal_force", "contact"}
+
+
+def raw(name):
+    """Whether an output is one `simulate --rotor` writes (a displacement, a
+    rub's force or contact, the angle, the torque), not the monitor's."""
+    return name in ("rotor_angle", "drive.torque") or (name.count(".") == 1 and name.split(".")[1] in RAW_FIELDS)
+
+
 def column(name):
     """The CSV column of `simulate --rotor` of an FMU output."""
     special = {"rotor_angle": "rotor_angle_rad", "drive.torque": "drive_torque_Nm"}
@@ -136,7 +145,7 @@ def test_the_fmus_outputs_equal_simulate_rotor_on_the_same_run(fmus, rotor, fmi,
     rows = simulate_cli(rotor, tmp_path, rpm, duration, rate)
     speed = rpm * RPM
     direct = fmu_run(fmus[rotor, fmi], fmi, speed, len(rows), 1.0 / rate)
-    names = list(direct[0])
+    names = [n for n in direct[0] if raw(n)]
     assert len(names) >= 5
     for name in names:
         cli = np.array([float(r[column(name)]) for r in rows])
@@ -187,7 +196,9 @@ def test_a_serialized_state_continues_bit_for_bit_in_another_instance(fmus, roto
     a, vr = slave(fmus[rotor, fmi], fmi, log)
     b, _ = slave(fmus[rotor, fmi], fmi, log)
     probe = rotor_file(rotor)["probe"][0]["name"]
-    real = [vr[f"{probe}.x"], vr[f"{probe}.y"], vr["drive.torque"]]
+    # (and the monitor's: its window and alarms are part of the state)
+    real = [vr[f"{probe}.x"], vr[f"{probe}.y"], vr["drive.torque"], vr[f"{probe}.x.one_x.amplitude"],
+            vr[f"{probe}.y.half_x.phase"], vr[f"{probe}.smax"], vr["monitor.revolutions"], vr["monitor.speed"]]
     set_, get = (a.setReal, a.getReal) if fmi == "2" else (a.setFloat64, a.getFloat64)
     for s in (a, b):
         s.enterInitializationMode()
@@ -269,3 +280,66 @@ def test_the_fmu_of_a_rotor_ross_saved_validates_and_runs(tmp_path):
         assert np.all(np.isfinite(np.asarray(res[n], dtype=float))), n
     # The weight on 1e6 N/m bearings: a sag of the order of 88 kg g / 2e6 N/m.
     assert -2e-3 < float(res["Disk_0.y"][-1]) < -1e-4
+
+
+def hann_vector(theta, signal, order, start, end):
+    """The order's amplitude and phase lag (rad) of `signal` over the
+    angles `theta` in [start, end]: a Hann window in angle, each sample
+    weighted by the angle it covers (an offline reader independent of the
+    monitor's rectangular synchronous sum; the two agree on a periodic
+    motion over whole periods)."""
+    inside = (theta >= start) & (theta <= end)
+    t, x = theta[inside], signal[inside]
+    span = np.gradient(t)
+    w = 0.5 * (1.0 - np.cos(2.0 * np.pi * (t - start) / (end - start))) * span
+    mean = np.sum(w * x) / np.sum(w)
+    z = np.sum(w * (x - mean) * np.exp(-1j * order * t))
+    return 2.0 * abs(z) / np.sum(w), np.angle(np.conj(z)) % (2.0 * np.pi), mean
+
+
+@pytest.mark.parametrize("fmi", ["2", "3"])
+def test_the_monitors_outputs_equal_the_offline_readings_of_the_same_run(fmus, fmi):
+    """The overhung rotor at 3000 rpm: 2 s to settle, then 0.5 s recorded at
+    3.2 kHz. After the run the monitor's outputs (a window of 8
+    revolutions) equal the offline readings of the same run's displacement
+    outputs over the same 8 revolutions: 1X amplitude within 0.5 % and
+    phase within 0.5°, the gap within 0.5 % of the 1X, the direct within
+    2 % (the monitor sees every internal step), for each probe direction."""
+    rpm, rate, settle, record = 3000.0, 3200.0, 2.0, 0.5
+    rows = fmu_run(fmus["overhung", fmi], fmi, rpm * RPM, int((settle + record) * rate), 1.0 / rate)
+    last = rows[-1]
+    assert last["monitor.ready"] == 1.0
+    assert abs(last["monitor.speed"] - rpm * RPM) < 1e-6 * rpm * RPM
+    recorded = rows[int(settle * rate):]
+    theta = np.unwrap(np.array([r["rotor_angle"] for r in recorded]))
+    end = 2.0 * np.pi * np.floor(theta[-1] / (2.0 * np.pi))
+    start = end - 2.0 * np.pi * 8
+    probes = [p for p in rotor_file("overhung")["probe"]]
+    checked = 0
+    for p in probes:
+        for axis in p.get("directions", ["x", "y"]):
+            name = f"{p['name']}.{axis}"
+            x = np.array([r[name] for r in recorded])
+            amplitude, phase, mean = hann_vector(theta, x, 1.0, start, end)
+            online = last[f"{name}.one_x.amplitude"]
+            assert abs(online - amplitude) <= 5e-3 * amplitude, (name, online, amplitude)
+            lag = (last[f"{name}.one_x.phase"] - phase + np.pi) % (2.0 * np.pi) - np.pi
+            assert abs(lag) <= np.radians(0.5), (name, last[f"{name}.one_x.phase"], phase)
+            assert abs(last[f"{name}.gap"] - mean) <= 5e-3 * amplitude, (name, last[f"{name}.gap"], mean)
+            inside = x[(theta >= start) & (theta <= end)]
+            direct = inside.max() - inside.min()
+            assert direct <= last[f"{name}.direct"] <= 1.02 * direct, (name, last[f"{name}.direct"], direct)
+            checked += 1
+    assert checked >= 4
+
+
+@pytest.mark.parametrize("fmi", ["2", "3"])
+def test_a_bad_monitor_window_is_refused_with_its_name(fmus, fmi):
+    log = []
+    s, vr = slave(fmus["overhung", fmi], fmi, log)
+    (s.setReal if fmi == "2" else s.setFloat64)([vr["monitor.window"]], [7.0])
+    s.enterInitializationMode()
+    with pytest.raises(Exception):
+        s.exitInitializationMode()
+    assert any("monitor.window" in m and "even" in m for m in log), log
+    s.freeInstance()

@@ -216,9 +216,9 @@ impl<const C: usize, const R: usize> Monitor<C, R> {
         Ok(())
     }
 
-    /// Continues from a byte form of a monitor of the same window and
-    /// capacities; the error says what is refused (and the monitor stays
-    /// as it was).
+    /// Continues from a byte form of a monitor of the same capacities (of
+    /// another window: the last revolutions it kept that this window holds);
+    /// the error says what is refused (and the monitor stays as it was).
     pub fn read_bytes(&mut self, bytes: &[u8]) -> Result<(), MonitorError> {
         if bytes.len() != self.byte_len() {
             return Err(MonitorError::State("the byte form's length"));
@@ -227,7 +227,8 @@ impl<const C: usize, const R: usize> Monitor<C, R> {
         if r.take::<4>() != MAGIC {
             return Err(MonitorError::State("the byte form's header"));
         }
-        for (v, what) in [(self.window, "window"), (R, "ring's capacity"), (C, "probe capacity")] {
+        let saved = u32::from_le_bytes(r.take()) as usize;
+        for (v, what) in [(R, "ring's capacity"), (C, "probe capacity")] {
             if u32::from_le_bytes(r.take()) != v as u32 {
                 return Err(MonitorError::State(what));
             }
@@ -237,14 +238,16 @@ impl<const C: usize, const R: usize> Monitor<C, R> {
         if !has_last {
             m.last = None;
         }
-        if kept as usize > m.window {
+        let kept = kept as usize;
+        if kept > saved || saved > R {
             return Err(MonitorError::State("more revolutions kept than the window"));
         }
+        // A monitor of another window keeps the last of them it has room for.
         m.ring.clear();
         for slot in 0..R {
             let mut rec = Record::<f64, C>::EMPTY.narrow();
             record(&mut r, &mut rec);
-            if slot < kept as usize {
+            if slot < kept && kept - slot <= m.window {
                 let _ = m.ring.push_back(rec);
             }
         }

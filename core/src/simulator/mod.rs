@@ -330,12 +330,24 @@ impl<const N: usize, const H: usize, const NL: usize> Simulator<N, H, NL> {
     /// (the `drive.torque` output), so that over any sequence of steps
     /// `Σ T̄ h = I_p ΔΩ + ∫ (drag + rub + unbalance) dt`.
     pub fn step_from(&mut self, interval: f64, start_speed: f64, end_speed: f64) -> Result<(), StepError> {
+        self.jump_then(interval, start_speed, |sim| sim.step(interval, end_speed))
+    }
+
+    /// Jumps the speed to `start_speed`, then takes `step` (of `interval`
+    /// s), counting the jump's angular impulse in the drive torque; on an
+    /// error the state is left as it was.
+    fn jump_then(
+        &mut self,
+        interval: f64,
+        start_speed: f64,
+        step: impl FnOnce(&mut Self) -> Result<(), StepError>,
+    ) -> Result<(), StepError> {
         if !start_speed.is_finite() {
             return Err(StepError::InvalidSpeed(start_speed));
         }
         let before = self.state;
         self.state.speed = start_speed;
-        let result = self.step(interval, end_speed);
+        let result = step(self);
         match result {
             Ok(()) => {
                 self.state.drive_torque += self.model.rotor.polar_inertia * (start_speed - before.speed) / interval;

@@ -66,6 +66,18 @@ impl<const N: usize, const H: usize, const NL: usize> Simulator<N, H, NL> {
         }
         result
     }
+
+    /// [`Simulator::step_from`], the monitor sampling every internal step
+    /// ([`Simulator::step_monitored`]).
+    pub fn step_from_monitored<const C: usize, const R: usize>(
+        &mut self,
+        interval: f64,
+        start_speed: f64,
+        end_speed: f64,
+        monitor: &mut Monitor<C, R>,
+    ) -> Result<(), StepError> {
+        self.jump_then(interval, start_speed, |sim| sim.step_monitored(interval, end_speed, monitor))
+    }
 }
 
 /// Samples `state` of `model` into `monitor`: the step was `h` s long and

@@ -27,6 +27,7 @@ use rotorbed_core::simulator::{BuildError, GENERAL_PAIRS};
 use rotorbed_core::{GeneralSimulator, Readings, RotorModel, State};
 
 use crate::model::{DisplayUnit, Experiment, Kind, Model, ModelInfo, ReferenceExperiment, StepFailure, Variable};
+use crate::monitor::{self, MonitorParameters, MonitorReadings, Names, RotorMonitor};
 pub use crate::speed::Inputs;
 use crate::speed::{speed_input, speed_step};
 
@@ -47,6 +48,10 @@ const RUN_PARAMETERS: [&str; 7] = [
     "solver.newmark_gamma",
 ];
 
+/// Bytes of the simulator's part of the state.
+const SIMULATOR_STATE_BYTES: usize =
+    State::<{ 2 * (GENERAL_PAIRS + rotorbed_core::layout::MAX_PEDESTALS) }>::byte_len();
+
 /// The parameters: the run's and the layout's values.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RotorParameters {
@@ -54,6 +59,8 @@ pub struct RotorParameters {
     pub run: Parameters,
     /// The elements' values.
     pub layout: Layout,
+    /// The monitor's window and alarms.
+    pub monitor: MonitorParameters,
 }
 
 /// A rotor read from an image: its shaft, its start values, its variables.
@@ -69,16 +76,20 @@ pub struct Definition {
     element_names: Vec<(ElementKind, usize, &'static str, &'static str)>,
 }
 
-/// The rotor: the core's simulator and what it reads at the present state.
+/// The rotor: the core's simulator, its monitor, and what they read at
+/// the present state.
 pub struct RotorFile {
     def: &'static Definition,
     sim: Box<GeneralSimulator>,
     readings: Readings,
+    monitor: Box<RotorMonitor>,
+    monitoring: MonitorReadings,
 }
 
 impl RotorFile {
     fn read(&mut self) {
         self.readings = self.sim.readings();
+        self.monitoring = MonitorReadings::of(&self.monitor);
     }
 }
 
@@ -196,6 +207,25 @@ impl Definition {
                 }
             }
         }
+        // The monitor's outputs and parameters.
+        let mut journals = Vec::new();
+        for (i, b) in layout.bearings.iter().enumerate() {
+            if let rotorbed_core::layout::BearingLaw::Film(_) = b.law {
+                journals.push(names.of(Named::Element(ElementKind::Bearing), i).to_string());
+            }
+        }
+        let monitor_names = Names {
+            probes: (0..layout.probes.len())
+                .map(|i| (names.of(Named::Probe, i).to_string(), image.directions(i)))
+                .collect(),
+            journals,
+            rubs: (0..rubs).map(|r| names.of(Named::Element(ElementKind::Rub), r).to_string()).collect(),
+            pedestals: (0..layout.pedestals.len())
+                .map(|q| names.of(Named::Element(ElementKind::Pedestal), q).to_string())
+                .collect(),
+        };
+        variables.extend(monitor::outputs::<RotorFile>(&monitor_names, &mut next, |m| &m.monitoring));
+        variables.extend(monitor::parameters::<RotorFile>(&mut next, |q| &q.monitor, |q| &mut q.monitor));
         let mut seen = std::collections::HashSet::new();
         if let Some(v) = variables.iter().find(|v| !seen.insert(v.name)) {
             return Err(format!(
@@ -203,7 +233,8 @@ impl Definition {
                 v.name
             ));
         }
-        let start = RotorParameters { run: image.parameters, layout: image.layout };
+        let start =
+            RotorParameters { run: image.parameters, layout: image.layout, monitor: MonitorParameters::default() };
         let name = names.rotor.to_string();
         Ok(Self { name, shaft: Box::leak(shaft), start, variables, element_names, image: bytes })
     }
@@ -263,8 +294,9 @@ impl Model for RotorFile {
         format!("rotorbed_rotor: {}", def.name)
     }
 
+    /// The simulator's state, then the monitor's.
     fn state_bytes(_: &Definition) -> usize {
-        State::<{ 2 * (GENERAL_PAIRS + rotorbed_core::layout::MAX_PEDESTALS) }>::byte_len()
+        SIMULATOR_STATE_BYTES + monitor::state_bytes()
     }
 
     fn variables(def: &'static Definition) -> &'static [Variable<Self>] {
@@ -290,7 +322,25 @@ impl Model for RotorFile {
             BuildError::Parameter(q) => format!("parameter `{}` = {}: must be {}", q.name, q.value, q.requirement),
             _ => e.to_string(),
         })?;
-        let mut m = Self { def, sim: Box::new(sim), readings: Readings::default() };
+        // The ISO levels' cap: the smallest diametral clearance of a film.
+        let clearance = p
+            .layout
+            .bearings
+            .iter()
+            .filter_map(|b| match b.law {
+                rotorbed_core::layout::BearingLaw::Film(f) => Some(2.0 * f.clearance),
+                _ => None,
+            })
+            .fold(f64::INFINITY, f64::min);
+        let (window, settings) = p.monitor.settings(clearance)?;
+        let monitor = Box::new(sim.monitor(window, settings).map_err(|e| format!("monitor: {e}"))?);
+        let mut m = Self {
+            def,
+            sim: Box::new(sim),
+            readings: Readings::default(),
+            monitor,
+            monitoring: MonitorReadings::default(),
+        };
         m.read();
         Ok(m)
     }
@@ -301,20 +351,40 @@ impl Model for RotorFile {
             let r = sim.readings();
             r.probes.iter().flatten().chain(&r.rub_force).all(|x| x.is_finite()) && sim.state().drive_torque.is_finite()
         };
-        let result = speed_step(&mut self.sim, h, inputs.speed, rates.speed, finite);
+        let before = self.monitor.clone();
+        let monitor = &mut self.monitor;
+        let result = speed_step(&mut self.sim, h, inputs.speed, rates.speed, finite, |sim, h, a, b| {
+            sim.step_from_monitored(h, a, b, monitor)
+        });
+        if result.is_err() {
+            self.monitor = before;
+        }
         self.read();
         result
     }
 
     fn state(&self) -> Vec<u8> {
         let mut out = vec![0; Self::state_bytes(self.def)];
-        let _ = self.sim.state().write_bytes(&mut out);
+        let (sim, monitor) = out.split_at_mut(SIMULATOR_STATE_BYTES);
+        let _ = self.sim.state().write_bytes(sim);
+        let _ = self.monitor.write_bytes(monitor);
         out
     }
 
     fn set_state(&mut self, bytes: &[u8]) -> Result<(), String> {
-        let s = State::read_bytes(bytes).map_err(|e| format!("serialized FMU state: {e}"))?;
+        if bytes.len() != Self::state_bytes(self.def) {
+            return Err(format!(
+                "serialized FMU state: {} bytes where this rotor's state has {}",
+                bytes.len(),
+                Self::state_bytes(self.def)
+            ));
+        }
+        let (sim, monitor) = bytes.split_at(SIMULATOR_STATE_BYTES);
+        let s = State::read_bytes(sim).map_err(|e| format!("serialized FMU state: {e}"))?;
+        let mut m = (*self.monitor).clone();
+        m.read_bytes(monitor).map_err(|e| format!("serialized FMU state: {e}"))?;
         self.sim.set_state(s);
+        *self.monitor = m;
         self.read();
         Ok(())
     }

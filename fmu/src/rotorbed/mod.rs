@@ -191,7 +191,7 @@ impl Model for Rotorbed {
     /// angular acceleration is `rates.speed` over the step (0: held).
     fn step(&mut self, h: f64, inputs: &Inputs, rates: &Inputs) -> Result<(), StepFailure> {
         let finite = |sim: &Simulator| sim.outputs().values().iter().all(|x| x.is_finite());
-        let result = speed_step(&mut self.sim, h, inputs.speed, rates.speed, finite);
+        let result = speed_step(&mut self.sim, h, inputs.speed, rates.speed, finite, Simulator::step_from);
         self.outputs = self.sim.outputs();
         result
     }
