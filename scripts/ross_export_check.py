@@ -24,9 +24,13 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 ROTORBED = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "release" / "rotorbed"
 RPM = math.pi / 30.0
 # A film rotor (its films linearised over the export's speed table; its rub
-# and unbalance not in ROSS's linear rotor) and ROSS's own example, both ways.
+# and unbalance not in ROSS's linear rotor), ROSS's own example, both ways,
+# and rotors on pedestals (written as point masses on supports, the bearings
+# linked to them): films on two pedestals (one bolt loose: left out, the
+# pedestal on its linear support) and the imported ROSS pedestal fixture.
 ROTORS = [ROOT / "rotors" / "overhung.toml", ROOT / "rotors" / "ross-example.toml",
-          ROOT / "tests" / "fixtures" / "ross" / "rotor_example.toml"]
+          ROOT / "tests" / "fixtures" / "ross" / "rotor_example.toml", ROOT / "rotors" / "loose-left.toml",
+          ROOT / "tests" / "fixtures" / "ross" / "pedestal_support.toml"]
 SPEEDS_RPM = [1000.0, 3000.0, 6000.0]
 
 

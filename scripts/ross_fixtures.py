@@ -20,6 +20,10 @@ Rotors (the <name> of each file):
                               tabulated against `speed`, one against
                               `frequency`, cross-coupled and anisotropic, and
                               one constant)
+  pedestal_support            built below: rotor_example()'s shaft and discs,
+                              its left bearing (cross-coupled, against speed)
+                              linked to a point mass on a spring-damper to
+                              the ground (ROSS's model of a pedestal)
 
 Files, for each rotor:
   <name>.toml        rotor.save(path) exactly as ROSS writes it;
@@ -177,10 +181,48 @@ def tapered_three_bearing():
     return rs.Rotor(shaft, disks, [bearing0, bearing1, bearing2])
 
 
+def pedestal_support():
+    """ROSS's rotor_example() shaft and discs (6 steel elements of 50 mm, discs
+    at nodes 2 and 4) with its left bearing on a support mass, as ROSS models a
+    pedestal: the bearing (cross-coupled, against `speed`) at node 0 links
+    (`n_link`) to a point mass at node 7, beyond the shaft's nodes 0-6, which
+    stands on a constant anisotropic spring-damper to the ground; the right
+    bearing at node 6 on the ground."""
+    steel = rs.materials.steel
+    shaft = [
+        rs.ShaftElement(
+            L=0.25, idl=0.0, odl=0.05, material=steel, shear_effects=True, rotary_inertia=True, gyroscopic=True
+        )
+        for _ in range(6)
+    ]
+    disks = [
+        rs.DiskElement.from_geometry(n=2, material=steel, width=0.07, i_d=0.05, o_d=0.28),
+        rs.DiskElement.from_geometry(n=4, material=steel, width=0.07, i_d=0.05, o_d=0.28),
+    ]
+    speed = [0.0, 300.0, 600.0, 900.0, 1200.0]
+    journal = rs.BearingElement(
+        n=0,
+        n_link=7,
+        kxx=[1.0e7, 0.95e7, 0.9e7, 0.85e7, 0.8e7],
+        kyy=[1.4e7, 1.35e7, 1.3e7, 1.2e7, 1.1e7],
+        kxy=[0.0, 1.0e6, 1.8e6, 2.4e6, 2.8e6],
+        kyx=[0.0, -1.2e6, -2.0e6, -2.6e6, -3.0e6],
+        cxx=[2.0e3, 1.9e3, 1.7e3, 1.5e3, 1.4e3],
+        cyy=[2.5e3, 2.3e3, 2.1e3, 1.9e3, 1.7e3],
+        speed=speed,
+        tag="Journal 0",
+    )
+    support = rs.BearingElement(n=7, kxx=2.0e7, kyy=3.5e7, cxx=4.0e3, cyy=6.0e3, tag="Support 0")
+    pedestal = rs.PointMass(n=7, m=12.0, tag="Pedestal 0")
+    right = rs.BearingElement(n=6, kxx=1.0e6, kyy=0.8e6, cxx=50.0, cyy=40.0, tag="Bearing 1")
+    return rs.Rotor(shaft, disks, [journal, support, right], point_mass_elements=[pedestal])
+
+
 ROTORS = {
     "rotor_example": rs.rotor_example,
     "rotor_example_with_damping": rs.rotor_example_with_damping,
     "tapered_three_bearing": tapered_three_bearing,
+    "pedestal_support": pedestal_support,
 }
 
 
@@ -545,6 +587,11 @@ def info(name, rotor, element_matrices_for=()):
         for d in rotor.disk_elements
     ]
 
+    point_masses = [
+        {"n": int(p.n), "tag": p.tag, "mx": num(p.mx), "my": num(p.my), "mz": num(p.mz)}
+        for p in rotor.point_mass_elements
+    ]
+
     bearings = []
     for b in rotor.bearing_elements:
         kind = b.kxx_interpolated.kind
@@ -593,6 +640,12 @@ def info(name, rotor, element_matrices_for=()):
             "(o_d^2 - i_d^2)/4, Ip = m (o_d^2 + i_d^2)/8, Id = Ip/2 + m width^2/12."
         ),
         "bearing_elements": bearings,
+        "point_mass_elements": point_masses,
+        "point_mass_rules": (
+            "PointMass(n, mx, my, mz) at a node beyond the shaft's has the DoFs x, y, z only "
+            "(ndof = 6 nodes + 3 point masses), M = diag(mx, my, mz); a bearing with n_link "
+            "acts between (x, y, z) of n and of n_link: [[K, -K], [-K, K]] (likewise C, M)."
+        ),
         "shaft_rules": SHEAR_RULES,
         "bearing_rules": BEARING_RULES,
     }

@@ -107,6 +107,32 @@ fn a_tapered_hollow_rotor_on_speed_dependent_bearings_is_within_one_percent_of_r
     assert!(f < 0.01 && d <= 1.0, "frequencies off by {:.3} %, log decrements by {d} of the tolerance", 100.0 * f);
 }
 
+/// rotor_example()'s shaft with its left bearing on a support mass as ROSS
+/// models one (the bearing linked by `n_link` to a point mass on a
+/// spring-damper to the ground), imported as a rotorbed pedestal: the
+/// full-order model's first eight damped frequencies within 0.5 % of ROSS's
+/// at 0, 500 and 1000 rad/s, its log decrements within 5 % or 0.01, the
+/// reduced model's within 1 % up to the frequency it resolves.
+#[test]
+fn a_bearing_on_a_point_mass_support_is_a_pedestal_with_rosss_modes() {
+    let name = "pedestal_support";
+    let rotor = Rotor::from_file(&fixture(&format!("{name}.toml"))).unwrap();
+    assert_eq!(rotor.pedestals.len(), 1);
+    let p = &rotor.pedestals[0];
+    assert_eq!((p.mass, p.stiffness, p.damping), (12.0, [2.0e7, 3.5e7], [4.0e3, 6.0e3]));
+    assert_eq!(rotor.bearings.iter().filter(|b| b.pedestal == Some(0)).count(), 1);
+    let (f, d) = agreement(name, "full", f64::INFINITY);
+    assert!(
+        f < 0.005 && d <= 1.0,
+        "full: frequencies off by {:.3} %, log decrements by {d} of the tolerance",
+        100.0 * f
+    );
+    let reduced = LinearModel::new(&rotor, Order::Reduced);
+    let resolved = 2.0 * std::f64::consts::PI * reduced.resolved_hz().expect("a reduced model resolves");
+    let (f, d) = agreement(name, "reduced", resolved);
+    assert!(f < 0.01 && d <= 1.0, "reduced: {:.3} %, {d}", 100.0 * f);
+}
+
 /// The imported bearings' coefficients, at every speed ROSS evaluated them
 /// (`bearing.K(speed)`, `bearing.C(speed)` in the fixture's info file:
 /// inside the tables, between their points and beyond both ends), are
@@ -242,14 +268,14 @@ fn refused(change: impl Fn(&str) -> String, table: &str, needle: &str) {
 fn what_rotorbed_does_not_model_is_refused_by_name() {
     assert!(Rotor::from_ross(SMALL, "r.toml", "r").is_ok());
     let add = |extra: &'static str| move |t: &str| format!("{t}\n{extra}");
-    refused(add("[\"PointMass_Support\"]\nn = 3\nm = 2.0\n"), "PointMass_Support", "pedestal");
+    refused(add("[\"PointMass_Support\"]\nn = 3\nm = 2.0\n"), "PointMass_Support", "to the ground");
     refused(add("[\"MagneticBearingElement_MB\"]\nn = 1\n"), "MagneticBearingElement_MB", "linearised");
     refused(add("[\"CouplingElement_C\"]\nn = 1\n"), "CouplingElement_C", "coupling");
     refused(add("[\"Gizmo_1\"]\nn = 1\n"), "Gizmo_1", "does not model");
     refused(
         |t| t.replace("tag = \"Bearing 1\"", "tag = \"Bearing 1\"\nn_link = 3"),
         "BearingElement_Bearing 1",
-        "n_link",
+        "no point mass",
     );
     refused(
         |t| t.replace("kyy = [1e6]\ntag = \"Bearing 1\"", "kyy = [1e6]\nmxx = [2.0]\ntag = \"Bearing 1\""),
@@ -273,6 +299,67 @@ fn what_rotorbed_does_not_model_is_refused_by_name() {
         "Shaft Element 0",
         "Cowper",
     );
+}
+
+/// SMALL with its bearing 1 on a point mass at node 3 (beyond the shaft's
+/// nodes 0–2) standing on a bearing to the ground: ROSS's pedestal.
+fn on_a_point_mass(t: &str) -> String {
+    let t = t.replace("tag = \"Bearing 1\"", "tag = \"Bearing 1\"\nn_link = 3");
+    format!(
+        "{t}\n[\"PointMass_Pedestal\"]\nn = 3\nm = 4.0\nmx = 4.0\nmy = 4.0\nmz = 4.0\ntag = \"Pedestal\"\n\n\
+         [\"BearingElement_Support\"]\nn = 3\nkxx = [2e7]\nkyy = [3e7]\ncxx = [100.0]\ncyy = [200.0]\nkzz = [0.0]\n\
+         tag = \"Support\"\n"
+    )
+}
+
+/// ROSS's pedestal (a bearing linked to a point mass that stands on a
+/// bearing to the ground) is a rotorbed pedestal carrying the bearing; a
+/// point mass on the shaft is a disc without inertia. What does not map
+/// is refused naming the table and the field.
+#[test]
+fn point_masses_are_pedestals_or_discs_and_what_does_not_map_is_refused() {
+    let r = Rotor::from_ross(&on_a_point_mass(SMALL), "r.toml", "r").unwrap();
+    let p = &r.pedestals[0];
+    assert_eq!((p.name.as_str(), p.mass, p.stiffness, p.damping), ("Pedestal", 4.0, [2e7, 3e7], [100.0, 200.0]));
+    assert_eq!((r.bearings[1].node, r.bearings[1].pedestal, r.bearings[0].pedestal), (2, Some(0), None));
+    assert_eq!(r.bearings.len(), 2, "the support to the ground is the pedestal's, not a bearing");
+    assert!(r.probes.iter().any(|p| p.at == rotorbed::rotor::ProbeAt::Pedestal(0)));
+
+    let collar = format!("{SMALL}\n[\"PointMass_Collar\"]\nn = 1\nm = 2.5\nmx = 2.5\nmy = 2.5\nmz = 2.5\n");
+    let r = Rotor::from_ross(&collar, "r.toml", "r").unwrap();
+    let d = &r.discs[0].element;
+    assert_eq!((r.discs[0].node, d.mass, d.polar_inertia, d.diametral_inertia), (1, 2.5, 0.0, 0.0));
+
+    let pm = |t: &str| on_a_point_mass(t);
+    refused(|t| pm(t).replace("mx = 4.0\nmy = 4.0", "mx = 4.0\nmy = 5.0"), "PointMass_Pedestal", "`my`");
+    refused(|t| pm(t).replace("kyy = [3e7]\n", "kyy = [3e7]\nkxy = [1e5]\n"), "BearingElement_Support", "kxy");
+    refused(
+        |t| {
+            pm(t)
+                .replace(
+                    "kxx = [2e7]\nkyy = [3e7]",
+                    "kxx = [2e7, 2e7]\nkyy = [3e7, 3e7]\ncxx = [1.0, 1.0]\ncyy = [1.0, 1.0]\nfrequency = [0.0, 100.0]",
+                )
+                .replace("cxx = [100.0]\ncyy = [200.0]\n", "")
+        },
+        "BearingElement_Support",
+        "frequency",
+    );
+    refused(|t| pm(t).replace("kxx = [2e7]", "kxx = [0.0]"), "BearingElement_Support", "kxx");
+    // No support to the ground; the support linked on to a further node (a chain).
+    refused(
+        |t| pm(t).replace("[\"BearingElement_Support\"]\nn = 3", "[\"BearingElement_Support\"]\nn = 1"),
+        "PointMass_Pedestal",
+        "to the ground",
+    );
+    refused(|t| pm(t).replace("tag = \"Support\"", "tag = \"Support\"\nn_link = 4"), "BearingElement_Support", "chain");
+    // A bearing between two shaft nodes; a point mass nothing links to.
+    refused(
+        |t| t.replace("tag = \"Bearing 1\"", "tag = \"Bearing 1\"\nn_link = 1"),
+        "BearingElement_Bearing 1",
+        "two shaft nodes",
+    );
+    refused(|t| pm(t).replace("n_link = 3", ""), "PointMass_Pedestal", "links to");
 }
 
 /// `rotor` with every shaft element split into `k` (diameters linear along
@@ -325,38 +412,58 @@ fn the_tapered_rotors_modes_are_converged_in_its_mesh() {
     assert!(worst < 5e-4, "{coarse:?} against {fine:?}");
 }
 
-/// `export-ross` of a rotor on films, read back (through the ROSS reader):
-/// at a speed of the export's table its modes are those of the films
-/// linearised at that speed, to rounding. (With ROSS, `scripts/ross-fixtures
-/// --export-check` checks ROSS's modes of the same file.)
-#[test]
-fn export_ross_writes_the_linearised_rotor_back() {
-    let dir = std::env::temp_dir().join(format!("rotorbed-ross-export-{}", std::process::id()));
+/// `export-ross FILE` at 1000, 3000 and 6000 rpm into a temporary folder,
+/// read back (through the ROSS reader): at each speed its modes are the
+/// rotor's, to rounding. The export's summary and the file read back.
+fn exported_with_the_rotors_modes(file: &str) -> (String, Rotor) {
+    let dir = std::env::temp_dir().join(format!("rotorbed-ross-export-{}-{file}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let exported = dir.join("overhung-ross.toml");
-    let overhung = Path::new(env!("CARGO_MANIFEST_DIR")).join("rotors/overhung.toml");
+    let exported = dir.join("ross.toml");
+    let rotor = Path::new(env!("CARGO_MANIFEST_DIR")).join("rotors").join(file);
     let o = Command::new(env!("CARGO_BIN_EXE_rotorbed"))
-        .args(["export-ross", overhung.to_str().unwrap(), "--out", exported.to_str().unwrap()])
+        .args(["export-ross", rotor.to_str().unwrap(), "--out", exported.to_str().unwrap()])
         .args(["--speeds-rpm", "1000,3000,6000"])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert!(String::from_utf8_lossy(&o.stdout).contains("1 rubs"), "the dropped rub is said");
     for rpm in [1000.0, 3000.0, 6000.0] {
-        let (a, b) = (modes(&overhung, "full", rpm * RPM), modes(&exported, "full", rpm * RPM));
-        assert!(a.len() >= 8 && a.len() == b.len(), "{a:?} {b:?}");
+        let (a, b) = (modes(&rotor, "full", rpm * RPM), modes(&exported, "full", rpm * RPM));
+        assert!(a.len() >= 8 && a.len() == b.len(), "{file}: {a:?} {b:?}");
         for (x, y) in a.iter().zip(&b) {
-            assert!((x.0 - y.0).abs() <= 1e-9 * x.0 && (x.1 - y.1).abs() <= 1e-9, "{rpm} rpm: {x:?} against {y:?}");
+            assert!((x.0 - y.0).abs() <= 1e-9 * x.0 && (x.1 - y.1).abs() <= 1e-9, "{file}, {rpm} rpm: {x:?}, {y:?}");
         }
     }
-    let on_pedestals = Path::new(env!("CARGO_MANIFEST_DIR")).join("rotors/loose-left.toml");
-    let o = Command::new(env!("CARGO_BIN_EXE_rotorbed"))
-        .args(["export-ross", on_pedestals.to_str().unwrap(), "--out", dir.join("x.toml").to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("pedestals"));
+    let back = Rotor::from_file(&exported).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
+    (String::from_utf8_lossy(&o.stdout).into_owned(), back)
+}
+
+/// `export-ross` of a rotor on films, read back: at a speed of the
+/// export's table its modes are those of the films linearised at that
+/// speed, to rounding. (With ROSS, `scripts/ross-fixtures --export-check`
+/// checks ROSS's modes of the same file.)
+#[test]
+fn export_ross_writes_the_linearised_rotor_back() {
+    let (summary, _) = exported_with_the_rotors_modes("overhung.toml");
+    assert!(summary.contains("1 rubs"), "the dropped rub is said: {summary}");
+}
+
+/// `export-ross` of a rotor on pedestals (films, one bolt loose): each
+/// pedestal written as ROSS's point mass on a support with its bearing
+/// linked to it, read back as the pedestal; at the export's speeds the
+/// modes are the rotor's (faults off: the loose bolt's pedestal on its
+/// linear support), to rounding.
+#[test]
+fn export_ross_writes_pedestals_as_point_masses_on_supports() {
+    let (summary, back) = exported_with_the_rotors_modes("loose-left.toml");
+    assert!(summary.contains("1 loose bolts"), "the loose bolt left out is said: {summary}");
+    let original = Rotor::from_file(&Path::new(env!("CARGO_MANIFEST_DIR")).join("rotors/loose-left.toml")).unwrap();
+    assert_eq!(back.pedestals.len(), 2);
+    for (a, b) in original.pedestals.iter().zip(&back.pedestals) {
+        assert_eq!((a.mass, a.stiffness, a.damping), (b.mass, b.stiffness, b.damping));
+    }
+    let carried = |r: &Rotor| r.bearings.iter().map(|b| (b.node, b.pedestal)).collect::<Vec<_>>();
+    assert_eq!(carried(&original), carried(&back));
 }
 
 /// The walk-through of docs/ross.md: ROSS's `rotor_example()` imported, a

@@ -68,18 +68,21 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
     std::fs::write(&args.out, text).map_err(|e| format!("{}: {e}", args.out.display()))?;
-    let dropped: Vec<String> = [("rubs", rotor.rubs.len()), ("unbalances", rotor.unbalances.len())]
-        .iter()
-        .filter(|(_, n)| *n > 0)
-        .map(|(what, n)| format!("{n} {what}"))
-        .collect();
+    let loose = rotor.pedestals.iter().filter(|p| p.looseness.is_some_and(|l| l.enabled)).count();
+    let dropped: Vec<String> =
+        [("rubs", rotor.rubs.len()), ("unbalances", rotor.unbalances.len()), ("loose bolts", loose)]
+            .iter()
+            .filter(|(_, n)| *n > 0)
+            .map(|(what, n)| format!("{n} {what}"))
+            .collect();
     say!(
-        "wrote {}: {} elements, {} disks, {} bearings ({} speeds){}",
+        "wrote {}: {} elements, {} disks, {} bearings ({} speeds), {} pedestals as point masses on supports{}",
         args.out.display(),
         rotor.elements.len(),
         rotor.discs.len(),
         rotor.bearings.len(),
         speeds.len(),
+        rotor.pedestals.len(),
         if dropped.is_empty() {
             String::new()
         } else {

@@ -14,8 +14,13 @@
 //! A probe is added at every disc and bearing, so that a simulation has
 //! outputs.
 //!
+//! ROSS's pedestal, a `PointMass` beyond the shaft on a bearing to the
+//! ground with a bearing linked to it (`n_link`), is a rotorbed
+//! `[[pedestal]]` carrying that bearing; a point mass on the shaft, a disc
+//! without inertia ([`supports`]).
+//!
 //! Refused, with the table named and what to do instead: what rotorbed
-//! does not model (point masses, supports linked to other nodes, bearing
+//! does not model (point masses and links that are no pedestal, bearing
 //! mass coefficients, magnetic bearings, couplings and other element
 //! types, shaft elements without shear, rotary inertia or gyroscopics,
 //! axial load or torque, an element's own damping, layers of one section)
@@ -31,6 +36,8 @@ use toml_edit::{ImDocument, Item, Table, Value};
 use super::error::RotorFileError;
 use super::read::Source;
 
+mod supports;
+
 /// Whether `text` is a rotor ROSS saved: a top-level `ross_version` or a
 /// `ShaftElement_…` table.
 pub fn is_ross(text: &str) -> bool {
@@ -42,10 +49,6 @@ pub fn is_ross(text: &str) -> bool {
 /// The element kinds ROSS saves, by their table's prefix, that a rotor
 /// file has no counterpart for, and what to use instead.
 const REFUSED: &[(&str, &str)] = &[
-    (
-        "PointMass_",
-        "a point mass (ROSS's support masses): model the support as a rotorbed [[pedestal]] under the bearing",
-    ),
     ("MagneticBearingElement_", "a magnetic bearing: give its linearised stiffness and damping as a BearingElement"),
     ("CouplingElement_", "a coupling: rotorbed has none; model the shaft up to the coupling"),
     ("GearElement_", "a gear: rotorbed has none"),
@@ -188,6 +191,7 @@ struct Support {
     name: String,
     table: String,
     n: usize,
+    n_link: Option<usize>,
     speeds: Option<Vec<f64>>,
     k: [Vec<f64>; 4],
     c: [Vec<f64>; 4],
@@ -217,6 +221,7 @@ const SHAFT_FIELDS: &[&str] = &[
 ];
 const MATERIAL_FIELDS: &[&str] = &["name", "rho", "E", "G_s", "Poisson", "color"];
 const DISK_FIELDS: &[&str] = &["n", "m", "Id", "Ip", "tag", "color", "scale_factor"];
+const POINT_MASS_FIELDS: &[&str] = &["n", "m", "mx", "my", "mz", "tag", "color", "scale_factor"];
 const COEFFICIENTS: [&str; 8] = ["kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy"];
 /// A bearing's or seal's fields beside its [`COEFFICIENTS`].
 const SUPPORT_FIELDS: &[&str] = &[
@@ -251,7 +256,8 @@ pub fn rotor_file(text: &str, file: &str, name: &str) -> Result<String, RotorFil
     let mut materials: Vec<Material> = Vec::new();
     let mut shafts: Vec<Shaft> = Vec::new();
     let mut discs: Vec<Disc> = Vec::new();
-    let mut supports: Vec<Support> = Vec::new();
+    let mut supports: Vec<(RossTable, Support)> = Vec::new();
+    let mut point_masses: Vec<(RossTable, PointMass)> = Vec::new();
     for (key, item) in doc.as_table().iter() {
         if key == "ross_version" {
             version = item.as_str().unwrap_or("unknown").to_string();
@@ -290,7 +296,11 @@ pub fn rotor_file(text: &str, file: &str, name: &str) -> Result<String, RotorFil
                 ip: t.f64("Ip")?,
             });
         } else if key.starts_with("BearingElement_") || key.starts_with("SealElement_") {
-            supports.push(support(&t)?);
+            let b = support(&t)?;
+            supports.push((t, b));
+        } else if key.starts_with("PointMass_") {
+            let pm = point_mass(&t)?;
+            point_masses.push((t, pm));
         } else if let Some((_, instead)) = REFUSED.iter().find(|(prefix, _)| key.starts_with(prefix)) {
             return Err(t.error(None, format!("is {instead}")));
         } else {
@@ -323,6 +333,10 @@ pub fn rotor_file(text: &str, file: &str, name: &str) -> Result<String, RotorFil
         }
     }
 
+    let supports::Supports { bearings: supports, pedestals, masses } =
+        supports::resolve(shafts.len() + 1, supports, point_masses)?;
+    discs.extend(masses);
+
     let mut out = String::new();
     let w = &mut out;
     let _ = writeln!(w, "# Imported by rotorbed from the rotor ROSS saved as {file} (ross_version {version}).");
@@ -347,12 +361,24 @@ pub fn rotor_file(text: &str, file: &str, name: &str) -> Result<String, RotorFil
         let _ = writeln!(w, "\n[[disc]]\nname = {}\nnode = {}", quote(&d.name), d.n);
         let _ = writeln!(w, "mass = {}\npolar_inertia = {}\ndiametral_inertia = {}", num(d.m), num(d.ip), num(d.id));
     }
+    for p in &pedestals {
+        let _ = writeln!(w, "\n# ROSS's {} on {} to the ground", p.table, p.ground);
+        if p.axial {
+            let _ =
+                writeln!(w, "# (its axial mz, kzz, czz act on the axial motion only, which rotorbed does not model)");
+        }
+        let _ = writeln!(w, "[[pedestal]]\nname = {}\nmass = {}", quote(&p.name), num(p.mass));
+        let _ = writeln!(w, "stiffness = {}\ndamping = {}", list(&p.stiffness), list(&p.damping));
+    }
     for b in &supports {
         let _ = writeln!(w, "\n# ROSS's {}", b.table);
         if b.axial {
             let _ = writeln!(w, "# (its axial kzz, czz act on the axial motion only, which rotorbed does not model)");
         }
         let _ = writeln!(w, "[[bearing]]\nname = {}\nnode = {}\ntype = \"linear\"", quote(&b.name), b.n);
+        if let Some(p) = b.n_link {
+            let _ = writeln!(w, "pedestal = {}", quote(&pedestals[p].name));
+        }
         if let Some(speeds) = &b.speeds {
             let _ = writeln!(w, "speed = {}\ninterpolation = {}", list(speeds), quote(b.interpolation));
         }
@@ -371,6 +397,9 @@ pub fn rotor_file(text: &str, file: &str, name: &str) -> Result<String, RotorFil
     }
     for (n, name) in &probes {
         let _ = writeln!(w, "\n[[probe]]\nname = {}\nnode = {n}", quote(name));
+    }
+    for p in &pedestals {
+        let _ = writeln!(w, "\n[[probe]]\nname = {}\npedestal = {}", quote(&p.name), quote(&p.name));
     }
     let _ = writeln!(w, "\n[damping]\nalpha = {}\nbeta = {}", num(alpha_beta[0]), num(alpha_beta[1]));
     // Fixed-interface modes: twelve, or as many as the interior has (two a
@@ -456,13 +485,7 @@ fn shaft(t: &RossTable, materials: &mut Vec<Material>) -> Result<Shaft, RotorFil
 
 fn support(t: &RossTable) -> Result<Support, RotorFileError> {
     t.known(&[&COEFFICIENTS[..], SUPPORT_FIELDS].concat())?;
-    if t.value("n_link").is_some_and(|v| v.as_integer().is_some()) {
-        return Err(t.error(
-            Some("n_link"),
-            "links the bearing to another node (a support's point mass): model the support as a rotorbed \
-             [[pedestal]] under the bearing instead",
-        ));
-    }
+    let n_link = if t.value("n_link").is_some() { Some(t.usize("n_link")?) } else { None };
     for field in ["mxx", "mxy", "myx", "myy", "mzz"] {
         if t.array(field)?.is_some_and(|v| v.iter().any(|&x| x != 0.0)) {
             return Err(t.error(
@@ -502,10 +525,36 @@ fn support(t: &RossTable) -> Result<Support, RotorFileError> {
         name: identifier(tag, prefix),
         table: t.name.clone(),
         n: t.usize("n")?,
+        n_link,
         speeds,
         k,
         c,
         interpolation,
         axial,
     })
+}
+
+/// A ROSS `PointMass`: its node and its mass (ROSS's `mx` = `my`; its
+/// axial `mz` acts on the axial motion alone).
+struct PointMass {
+    name: String,
+    n: usize,
+    m: f64,
+    axial: bool,
+}
+
+fn point_mass(t: &RossTable) -> Result<PointMass, RotorFileError> {
+    t.known(POINT_MASS_FIELDS)?;
+    let m = t.opt_f64("m")?;
+    let mx = t.opt_f64("mx")?.or(m).ok_or_else(|| t.error(None, "has no `mx` (nor `m`)"))?;
+    let my = t.opt_f64("my")?.or(m).ok_or_else(|| t.error(None, "has no `my` (nor `m`)"))?;
+    if my != mx {
+        return Err(t.error(
+            Some("my"),
+            format!("is {my:e} kg where `mx` is {mx:e} kg: a rotorbed pedestal or disc has one mass in x and y"),
+        ));
+    }
+    let tag = t.str("tag").unwrap_or(&t.name["PointMass_".len()..]);
+    let axial = t.opt_f64("mz")?.is_some_and(|z| z != 0.0);
+    Ok(PointMass { name: identifier(tag, "point_mass"), n: t.usize("n")?, m: mx, axial })
 }

@@ -5,10 +5,15 @@
 //! equilibrium at each speed of the table (`rotorbed export-ross`). The
 //! reverse of [`super::ross`].
 //!
+//! A pedestal is written as ROSS models one: a `PointMass` at a node
+//! beyond the shaft's (the shaft's last node + 1 + its index), the bearing
+//! it carries linked to it (`n_link`), and a `BearingElement` from it to
+//! the ground with the pedestal's stiffness and damping in x and y (in y
+//! the linear support k_f3: a loose bolt is left out) — what
+//! [`super::ross`] reads back as the pedestal.
+//!
 //! What ROSS's linear rotor has no place for is not written, and the file
-//! says so in its head: rubs, looseness, unbalances, probes. A rotor with
-//! pedestals is refused (ROSS models a support's mass as a point mass with
-//! linked bearings, which this writer does not write).
+//! says so in its head: rubs, looseness, unbalances, probes.
 
 use std::fmt::Write;
 
@@ -24,13 +29,6 @@ fn list(v: impl IntoIterator<Item = f64>) -> String {
 /// coefficients (1/s, s), `tables[b]` bearing `b`'s coefficients at the
 /// speeds of the table (rad/s, ascending, the same for every bearing).
 pub fn ross_file(rotor: &Rotor, alpha_beta: [f64; 2], tables: &[Vec<Coefficients>]) -> Result<String, String> {
-    if !rotor.pedestals.is_empty() {
-        return Err(format!(
-            "rotor \"{}\" has pedestals: ROSS models a support's mass as a point mass with linked bearings, which \
-             export-ross does not write; put its bearings on the ground to export it",
-            rotor.name
-        ));
-    }
     let mut out = String::new();
     let w = &mut out;
     let _ = writeln!(w, "# Written by rotorbed export-ross from rotor \"{}\" ({}).", rotor.name, rotor.description);
@@ -79,6 +77,21 @@ pub fn ross_file(rotor: &Rotor, alpha_beta: [f64; 2], tables: &[Vec<Coefficients
             let _ = writeln!(w, "frequency = {}", list(table.iter().map(|c| c.speed)));
         }
         let _ = writeln!(w, "interpolation = \"linear\"\nn = {}\nscale_factor = 1\ntag = {}", b.node, quote(&b.name));
+        if let Some(p) = b.pedestal {
+            let _ = writeln!(w, "n_link = {}", rotor.n_nodes() + p);
+        }
+    }
+    for (p, ped) in rotor.pedestals.iter().enumerate() {
+        let n = rotor.n_nodes() + p;
+        let _ = writeln!(w, "\n[\"PointMass_{}\"]", ped.name);
+        let m = num(ped.mass);
+        let _ = writeln!(w, "n = {n}\nm = {m}\nmx = {m}\nmy = {m}\nmz = {m}\ntag = {}", quote(&ped.name));
+        let support = format!("{}_support", ped.name);
+        let _ = writeln!(w, "\n[\"BearingElement_{support}\"]");
+        let [kx, ky] = ped.stiffness.map(|k| list([k]));
+        let [cx, cy] = ped.damping.map(|c| list([c]));
+        let _ = writeln!(w, "kxx = {kx}\nkyy = {ky}\ncxx = {cx}\ncyy = {cy}");
+        let _ = writeln!(w, "n = {n}\nscale_factor = 1\ntag = {}", quote(&support));
     }
     for (i, e) in rotor.elements.iter().enumerate() {
         let m = &rotor.materials[e.material];
