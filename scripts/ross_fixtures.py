@@ -24,6 +24,10 @@ Rotors (the <name> of each file):
                               its left bearing (cross-coupled, against speed)
                               linked to a point mass on a spring-damper to
                               the ground (ROSS's model of a pedestal)
+  sleeved_shaft               built below: rotor_example()'s shaft and discs
+                              with an aluminium sleeve over two elements (a
+                              second ShaftElement at each one's n: ROSS's
+                              layers of one section)
 
 Files, for each rotor:
   <name>.toml        rotor.save(path) exactly as ROSS writes it;
@@ -218,11 +222,34 @@ def pedestal_support():
     return rs.Rotor(shaft, disks, [journal, support, right], point_mass_elements=[pedestal])
 
 
+def sleeved_shaft():
+    """ROSS's rotor_example() shaft and discs (6 steel elements of 50 mm, discs
+    at nodes 2 and 4, bearings at nodes 0 and 6) with a sleeve of another
+    material over elements 2 and 3: a hollow aluminium ShaftElement (50/70 mm)
+    at the same n as the steel one under it, which ROSS adds in parallel as a
+    layer of that section (each element with its own shear coefficient)."""
+    steel = rs.materials.steel
+    aluminium = rs.Material(name="Aluminium", rho=2700.0, E=70.0e9, G_s=26.3e9)
+    flags = dict(shear_effects=True, rotary_inertia=True, gyroscopic=True)
+    shaft = [rs.ShaftElement(n=i, L=0.25, idl=0.0, odl=0.05, material=steel, **flags) for i in range(6)]
+    sleeve = [rs.ShaftElement(n=i, L=0.25, idl=0.05, odl=0.07, material=aluminium, **flags) for i in (2, 3)]
+    disks = [
+        rs.DiskElement.from_geometry(n=2, material=steel, width=0.07, i_d=0.05, o_d=0.28),
+        rs.DiskElement.from_geometry(n=4, material=steel, width=0.07, i_d=0.05, o_d=0.28),
+    ]
+    bearings = [
+        rs.BearingElement(n=0, kxx=1.0e6, kyy=8.0e5, cxx=2.0e3, cyy=1.5e3),
+        rs.BearingElement(n=6, kxx=1.0e6, kyy=8.0e5, cxx=2.0e3, cyy=1.5e3),
+    ]
+    return rs.Rotor(shaft + sleeve, disks, bearings)
+
+
 ROTORS = {
     "rotor_example": rs.rotor_example,
     "rotor_example_with_damping": rs.rotor_example_with_damping,
     "tapered_three_bearing": tapered_three_bearing,
     "pedestal_support": pedestal_support,
+    "sleeved_shaft": sleeved_shaft,
 }
 
 

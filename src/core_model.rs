@@ -400,7 +400,8 @@ fn polar_inertia(rotor: &Rotor) -> f64 {
             element.polar_inertia()
         };
     }
-    sum + rotor.discs.iter().map(|d| d.element.polar_inertia).sum::<f64>()
+    let layers = rotor.layer_elements().iter().map(|(_, l)| l.polar_inertia()).sum::<f64>();
+    sum + layers + rotor.discs.iter().map(|d| d.element.polar_inertia).sum::<f64>()
 }
 
 impl CoreModel<H_MAX> {

@@ -42,15 +42,23 @@ impl FullShaft {
     /// Assembles the shaft elements and rigid discs of `rotor`.
     pub fn of(rotor: &Rotor) -> Self {
         let elements = rotor.shaft_elements();
+        let layers = rotor.layer_elements();
         let n = 4 * rotor.n_nodes();
+        // Each layer adds its matrices to its element's, at its nodes.
         let assembled = |which: ShaftMatrix| {
             let mut m = DMatrix::zeros(n, n);
             assemble(&elements, which, |i, j, v| m[(i, j)] += v);
+            for (e, layer) in &layers {
+                assemble(std::slice::from_ref(layer), which, |i, j, v| m[(4 * e + i, 4 * e + j)] += v);
+            }
             m
         };
         let (mut mass, mut gyroscopic) = (assembled(ShaftMatrix::Mass), assembled(ShaftMatrix::Gyroscopic));
         let mut weight_per_g = DVector::zeros(n);
         weight(&elements, 1.0, |i, v| weight_per_g[i] += v);
+        for (e, layer) in &layers {
+            weight(std::slice::from_ref(layer), 1.0, |i, v| weight_per_g[4 * e + i] += v);
+        }
         for disc in &rotor.discs {
             let first = 4 * disc.node;
             let (dm, dg) = (disc.element.mass(), disc.element.gyroscopic());

@@ -73,6 +73,24 @@ fn agreement(name: &str, model: &str, max: f64) -> (f64, f64) {
     (worst_f, worst_d)
 }
 
+/// The fixture `name`'s full-order model's first eight damped frequencies
+/// within 0.5 % of ROSS's at 0, 500 and 1000 rad/s and its log decrements
+/// within 5 % or 0.01; the reduced model's within 1 % up to the frequency
+/// it resolves.
+fn full_and_reduced_are_rosss(name: &str) {
+    let (f, d) = agreement(name, "full", f64::INFINITY);
+    assert!(
+        f < 0.005 && d <= 1.0,
+        "{name}, full: frequencies off by {:.3} %, log decrements by {d} of the tolerance",
+        100.0 * f
+    );
+    let rotor = Rotor::from_file(&fixture(&format!("{name}.toml"))).unwrap();
+    let reduced = LinearModel::new(&rotor, Order::Reduced);
+    let resolved = 2.0 * std::f64::consts::PI * reduced.resolved_hz().expect("a reduced model resolves");
+    let (f, d) = agreement(name, "reduced", resolved);
+    assert!(f < 0.01 && d <= 1.0, "{name}, reduced: {:.3} %, {d}", 100.0 * f);
+}
+
 /// ROSS's `rotor_example()` and `rotor_example_with_damping()` (33
 /// elements, Rayleigh α and β): the full-order model's first eight damped
 /// frequencies within 0.5 % of ROSS's at 0, 500 and 1000 rad/s and its log
@@ -81,17 +99,7 @@ fn agreement(name: &str, model: &str, max: f64) -> (f64, f64) {
 #[test]
 fn the_ross_examples_modes_are_rosss() {
     for name in ["rotor_example", "rotor_example_with_damping"] {
-        let (f, d) = agreement(name, "full", f64::INFINITY);
-        assert!(
-            f < 0.005 && d <= 1.0,
-            "{name}, full: frequencies off by {:.3} %, log decrements by {d} of the tolerance",
-            100.0 * f
-        );
-        let rotor = Rotor::from_file(&fixture(&format!("{name}.toml"))).unwrap();
-        let reduced = LinearModel::new(&rotor, Order::Reduced);
-        let resolved = 2.0 * std::f64::consts::PI * reduced.resolved_hz().expect("a reduced model resolves");
-        let (f, d) = agreement(name, "reduced", resolved);
-        assert!(f < 0.01 && d <= 1.0, "{name}, reduced: {:.3} %, {d}", 100.0 * f);
+        full_and_reduced_are_rosss(name);
     }
 }
 
@@ -121,16 +129,22 @@ fn a_bearing_on_a_point_mass_support_is_a_pedestal_with_rosss_modes() {
     let p = &rotor.pedestals[0];
     assert_eq!((p.mass, p.stiffness, p.damping), (12.0, [2.0e7, 3.5e7], [4.0e3, 6.0e3]));
     assert_eq!(rotor.bearings.iter().filter(|b| b.pedestal == Some(0)).count(), 1);
-    let (f, d) = agreement(name, "full", f64::INFINITY);
-    assert!(
-        f < 0.005 && d <= 1.0,
-        "full: frequencies off by {:.3} %, log decrements by {d} of the tolerance",
-        100.0 * f
-    );
-    let reduced = LinearModel::new(&rotor, Order::Reduced);
-    let resolved = 2.0 * std::f64::consts::PI * reduced.resolved_hz().expect("a reduced model resolves");
-    let (f, d) = agreement(name, "reduced", resolved);
-    assert!(f < 0.01 && d <= 1.0, "reduced: {:.3} %, {d}", 100.0 * f);
+    full_and_reduced_are_rosss(name);
+}
+
+/// rotor_example()'s shaft with an aluminium sleeve over two of its steel
+/// elements (ROSS's second ShaftElement at each one's n, added in
+/// parallel), imported as elements with a further layer: the full-order
+/// model's first eight damped frequencies within 0.5 % of ROSS's at 0, 500
+/// and 1000 rad/s and its log decrements within 5 % or 0.01, the reduced
+/// model's within 1 % up to the frequency it resolves.
+#[test]
+fn a_section_of_two_layers_has_rosss_modes() {
+    let name = "sleeved_shaft";
+    let rotor = Rotor::from_file(&fixture(&format!("{name}.toml"))).unwrap();
+    let layered: Vec<usize> = (0..rotor.elements.len()).filter(|&e| !rotor.elements[e].layers.is_empty()).collect();
+    assert_eq!((rotor.elements.len(), layered), (6, vec![2, 3]));
+    full_and_reduced_are_rosss(name);
 }
 
 /// The imported bearings' coefficients, at every speed ROSS evaluated them
@@ -288,10 +302,17 @@ fn what_rotorbed_does_not_model_is_refused_by_name() {
         "own damping",
     );
     refused(|t| t.replacen("shear_effects = true", "shear_effects = false", 1), "Shaft Element 0", "shear");
+    // Layers of one section (two elements at one n) share its length.
+    let layered = |t: &str| t.replacen("n = 1\ntag = \"Shaft Element 1\"", "n = 0\ntag = \"Shaft Element 1\"", 1);
     refused(
-        |t| t.replacen("n = 1\ntag = \"Shaft Element 1\"", "n = 0\ntag = \"Shaft Element 1\"", 1),
+        |t| layered(t).replacen("L = 0.25", "L = 0.3", 2).replacen("L = 0.3", "L = 0.25", 1),
         "Shaft Element 1",
-        "layers",
+        "same n",
+    );
+    refused(
+        |t| t.replacen("n = 1\ntag = \"Shaft Element 1\"", "n = 2\ntag = \"Shaft Element 1\"", 1),
+        "Shaft Element 1",
+        "n = 1",
     );
     refused(|t| t.replacen("tag = \"Bearing 0\"", "tag = \"Bearing 0\"\nfrobnicate = 1", 1), "Bearing 0", "frobnicate");
     refused(
@@ -379,6 +400,15 @@ fn refined(rotor: &Rotor, k: usize) -> Rotor {
                     inner: [at(e.inner, a), at(e.inner, b)],
                     material: e.material,
                     tag: None,
+                    layers: e
+                        .layers
+                        .iter()
+                        .map(|l| rotorbed::rotor::Layer {
+                            outer: [at(l.outer, a), at(l.outer, b)],
+                            inner: [at(l.inner, a), at(l.inner, b)],
+                            material: l.material,
+                        })
+                        .collect(),
                 }
             })
         })

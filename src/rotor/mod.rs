@@ -52,17 +52,44 @@ pub struct Element {
     pub material: usize,
     /// The file's tag, if any.
     pub tag: Option<String>,
+    /// Further layers of the section (a sleeve of another material …).
+    pub layers: Vec<Layer>,
+}
+
+/// A further layer of an element's section, over its length: an element of
+/// its own between the same nodes, whose matrices add to the element's
+/// (ROSS's several `ShaftElement`s at one `n`): `M = Σ M_l`, `K = Σ K_l`,
+/// `G = Σ G_l`, each layer a Timoshenko element with its own shear
+/// coefficient and shear parameter `φ_l = 12 E_l I_l / (κ_l G_l A_l L²)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layer {
+    /// Outer diameter at the left and right end, m.
+    pub outer: [f64; 2],
+    /// Inner diameter at the left and right end, m.
+    pub inner: [f64; 2],
+    /// Index into [`Rotor::materials`].
+    pub material: usize,
+}
+
+/// The Timoshenko element of a section (solid and uniform: exactly the
+/// paper's element).
+fn timoshenko(length: f64, outer: [f64; 2], inner: [f64; 2], material: Material) -> ShaftElement {
+    if inner == [0.0, 0.0] && outer[0] == outer[1] {
+        ShaftElement::new(length, outer[0], material)
+    } else {
+        ShaftElement::tapered(length, outer, inner, material)
+    }
 }
 
 impl Element {
-    /// The Timoshenko element (solid and uniform: exactly the paper's element).
+    /// The Timoshenko element of its first (or only) layer.
     pub fn shaft_element(&self, materials: &[NamedMaterial]) -> ShaftElement {
-        let material = materials[self.material].material;
-        if self.inner == [0.0, 0.0] && self.outer[0] == self.outer[1] {
-            ShaftElement::new(self.length, self.outer[0], material)
-        } else {
-            ShaftElement::tapered(self.length, self.outer, self.inner, material)
-        }
+        timoshenko(self.length, self.outer, self.inner, materials[self.material].material)
+    }
+
+    /// The Timoshenko elements of its further layers.
+    pub fn layer_elements<'a>(&'a self, materials: &'a [NamedMaterial]) -> impl Iterator<Item = ShaftElement> + 'a {
+        self.layers.iter().map(|l| timoshenko(self.length, l.outer, l.inner, materials[l.material].material))
     }
 }
 
@@ -459,22 +486,32 @@ impl Rotor {
         z
     }
 
-    /// Outer radius of the shaft at node `i`: the larger of its elements'
-    /// ends there, m.
+    /// Outer radius of the shaft at node `i`: the largest of its elements'
+    /// (and their layers') ends there, m.
     pub fn radius_at(&self, i: usize) -> f64 {
-        let left = i.checked_sub(1).map(|e| self.elements[e].outer[1]);
-        let right = self.elements.get(i).map(|e| e.outer[0]);
+        let outer = |e: &Element, end: usize| e.layers.iter().map(|l| l.outer[end]).fold(e.outer[end], f64::max);
+        let left = i.checked_sub(1).map(|e| outer(&self.elements[e], 1));
+        let right = self.elements.get(i).map(|e| outer(e, 0));
         left.into_iter().chain(right).fold(0.0, f64::max) / 2.0
     }
 
-    /// The Timoshenko elements, from the left end.
+    /// The Timoshenko elements, from the left end (each element's first
+    /// layer).
     pub fn shaft_elements(&self) -> Vec<ShaftElement> {
         self.elements.iter().map(|e| e.shaft_element(&self.materials)).collect()
     }
 
+    /// The further layers' Timoshenko elements, each with the index of the
+    /// element (between nodes `i`, `i + 1`) whose matrices it adds to.
+    pub fn layer_elements(&self) -> Vec<(usize, ShaftElement)> {
+        let layers = self.elements.iter().enumerate();
+        layers.flat_map(|(i, e)| e.layer_elements(&self.materials).map(move |l| (i, l))).collect()
+    }
+
     /// Mass of the shaft and the discs, kg (the pedestals apart).
     pub fn rotor_mass(&self) -> f64 {
-        let shaft: f64 = self.shaft_elements().iter().map(ShaftElement::mass_total).sum();
+        let layers = self.layer_elements().iter().map(|(_, l)| l.mass_total()).sum::<f64>();
+        let shaft: f64 = self.shaft_elements().iter().map(ShaftElement::mass_total).sum::<f64>() + layers;
         shaft + self.discs.iter().map(|d| d.element.mass).sum::<f64>()
     }
 

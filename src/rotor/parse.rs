@@ -10,8 +10,8 @@ use toml_edit::{ImDocument, Item, TableLike, Value};
 use super::error::RotorFileError;
 use super::read::{Range64, Section, Source, FILE};
 use super::{
-    Bearing, BearingLaw, CasingCentre, Coefficients, Damping, Disc, Element, Interpolation, Looseness, NamedMaterial,
-    Pedestal, Probe, ProbeAt, ReductionChoice, Rotor, Rub, Unbalance,
+    Bearing, BearingLaw, CasingCentre, Coefficients, Damping, Disc, Element, Interpolation, Layer, Looseness,
+    NamedMaterial, Pedestal, Probe, ProbeAt, ReductionChoice, Rotor, Rub, Unbalance,
 };
 
 /// Metres of a shaft, disc or bearing dimension.
@@ -324,9 +324,9 @@ fn material_index(s: &Section, materials: &[NamedMaterial]) -> Result<usize, Rot
     })
 }
 
-fn shaft(s: &Section, materials: &[NamedMaterial], out: &mut Vec<Element>) -> Result<(), RotorFileError> {
-    let count = s.opt_usize("count", 1)?.unwrap_or(1);
-    let length = s.f64("length", Range64::open(0.0, 20.0, "m"))?;
+/// A section's `outer_diameter` and `inner_diameter` (default 0), the
+/// inner less than the outer at both ends.
+fn diameters(s: &Section) -> Result<([f64; 2], [f64; 2]), RotorFileError> {
     let outer = s.opt_one_or_pair("outer_diameter", DIMENSION)?.ok_or_else(|| {
         s.error(None, "the field `outer_diameter` is missing: it must be a diameter in m, or [left, right]")
     })?;
@@ -344,11 +344,44 @@ fn shaft(s: &Section, materials: &[NamedMaterial], out: &mut Vec<Element>) -> Re
             ));
         }
     }
+    Ok((outer, inner))
+}
+
+/// A `[[shaft]]`'s further layers: `layers = [{ outer_diameter, inner_diameter,
+/// material }, …]` or `[[shaft.layers]]` tables.
+fn layers(s: &Section, materials: &[NamedMaterial]) -> Result<Vec<Layer>, RotorFileError> {
+    type Spanned<'a> = (&'a dyn TableLike, Option<std::ops::Range<usize>>);
+    let tables: Vec<Spanned> = match s.take_item("layers") {
+        None => return Ok(Vec::new()),
+        Some(Item::ArrayOfTables(a)) => a.iter().map(|t| (t as &dyn TableLike, t.span())).collect(),
+        Some(Item::Value(Value::Array(a))) => a
+            .iter()
+            .map(|v| v.as_inline_table().map(|t| (t as &dyn TableLike, t.span())))
+            .collect::<Option<_>>()
+            .ok_or_else(|| s.error(Some("layers"), "must be an array of tables ({ outer_diameter = …, … })"))?,
+        Some(_) => return Err(s.error(Some("layers"), "must be an array of tables ({ outer_diameter = …, … })")),
+    };
+    let mut out = Vec::new();
+    for (k, (table, span)) in tables.into_iter().enumerate() {
+        let l = Section::new(s.source, table, format!("{}.layers {}", s.label, k + 1), span);
+        let (outer, inner) = diameters(&l)?;
+        let material = material_index(&l, materials)?;
+        l.finish(&["outer_diameter", "inner_diameter", "material"])?;
+        out.push(Layer { outer, inner, material });
+    }
+    Ok(out)
+}
+
+fn shaft(s: &Section, materials: &[NamedMaterial], out: &mut Vec<Element>) -> Result<(), RotorFileError> {
+    let count = s.opt_usize("count", 1)?.unwrap_or(1);
+    let length = s.f64("length", Range64::open(0.0, 20.0, "m"))?;
+    let (outer, inner) = diameters(s)?;
     let material = material_index(s, materials)?;
     let tag = s.opt_str("tag")?.map(str::to_string);
-    s.finish(&["length", "outer_diameter", "inner_diameter", "material", "count", "tag"])?;
+    let layers = layers(s, materials)?;
+    s.finish(&["length", "outer_diameter", "inner_diameter", "material", "count", "tag", "layers"])?;
     for _ in 0..count {
-        out.push(Element { length, outer, inner, material, tag: tag.clone() });
+        out.push(Element { length, outer, inner, material, tag: tag.clone(), layers: layers.clone() });
     }
     Ok(())
 }

@@ -23,7 +23,7 @@
 //! does not model (point masses and links that are no pedestal, bearing
 //! mass coefficients, magnetic bearings, couplings and other element
 //! types, shaft elements without shear, rotary inertia or gyroscopics,
-//! axial load or torque, an element's own damping, layers of one section)
+//! axial load or torque, an element's own damping)
 //! — never dropped. The axial `kzz`, `czz` of a bearing act on the axial
 //! motion alone, which rotorbed, lateral only, does not have: they are
 //! left out and the imported file says so.
@@ -314,27 +314,36 @@ pub fn rotor_file(text: &str, file: &str, name: &str) -> Result<String, RotorFil
     if shafts.is_empty() {
         return Err(source.error(None, None, None, "has no ShaftElement table: it is not a rotor ROSS saved"));
     }
+    // (stable: a section's layers in the file's order, the first its element)
     shafts.sort_by_key(|s| s.n);
-    for (i, s) in shafts.iter().enumerate() {
-        if s.n != i {
-            let why = if i > 0 && shafts[i - 1].n == s.n {
-                format!(
-                    "elements \"{}\" and \"{}\" are both at n = {}: ROSS adds them in parallel as layers of one \
-                     section; rotorbed has one section an element (give the section's outer and inner diameters \
-                     in one element)",
-                    shafts[i - 1].tag,
-                    s.tag,
-                    s.n
-                )
-            } else {
-                format!("no element has n = {i}: the shaft elements must follow each other from n = 0")
-            };
-            return Err(source.error(None, Some(&format!("[\"ShaftElement_{}\"]", s.tag)), Some("n"), why));
+    // Several elements at one n are ROSS's layers of one section: their
+    // matrices add, as a rotor file's element's `layers` do.
+    let mut sections: Vec<(Shaft, Vec<Shaft>)> = Vec::new();
+    for s in shafts {
+        let table = format!("[\"ShaftElement_{}\"]", s.tag);
+        let next = sections.len();
+        match sections.last_mut() {
+            Some((first, layers)) if first.n == s.n => {
+                if s.length != first.length {
+                    let why = format!(
+                        "is {:e} m where element \"{}\" at the same n = {} has {:e} m: layers of one section (ROSS's \
+                         elements at one n) share its length",
+                        s.length, first.tag, s.n, first.length
+                    );
+                    return Err(source.error(None, Some(&table), Some("L"), why));
+                }
+                layers.push(s);
+            }
+            _ if s.n != next => {
+                let why = format!("no element has n = {next}: the shaft elements must follow each other from n = 0");
+                return Err(source.error(None, Some(&table), Some("n"), why));
+            }
+            _ => sections.push((s, Vec::new())),
         }
     }
 
     let supports::Supports { bearings: supports, pedestals, masses } =
-        supports::resolve(shafts.len() + 1, supports, point_masses)?;
+        supports::resolve(sections.len() + 1, supports, point_masses)?;
     discs.extend(masses);
 
     let mut out = String::new();
@@ -349,13 +358,26 @@ pub fn rotor_file(text: &str, file: &str, name: &str) -> Result<String, RotorFil
         let _ = writeln!(w, "\n[[material]]\nname = {}", quote(&m.name));
         let _ = writeln!(w, "density = {}\nyoungs_modulus = {}\nshear_modulus = {}", num(m.rho), num(m.e), num(m.g));
     }
-    for s in &shafts {
+    for (s, layers) in &sections {
         let _ = writeln!(w, "\n[[shaft]]\ntag = {}\nlength = {}", quote(&s.tag), num(s.length));
         let _ = writeln!(w, "outer_diameter = {}", list(&s.outer));
         if s.inner != [0.0; 2] {
             let _ = writeln!(w, "inner_diameter = {}", list(&s.inner));
         }
         let _ = writeln!(w, "material = {}", quote(&materials[s.material].name));
+        if !layers.is_empty() {
+            let tags: Vec<&str> = layers.iter().map(|l| l.tag.as_str()).collect();
+            let _ = writeln!(w, "# ROSS's elements {} at n = {}: further layers of the section", tags.join(", "), s.n);
+            let layer = |l: &Shaft| {
+                format!(
+                    "{{ outer_diameter = {}, inner_diameter = {}, material = {} }}",
+                    list(&l.outer),
+                    list(&l.inner),
+                    quote(&materials[l.material].name)
+                )
+            };
+            let _ = writeln!(w, "layers = [{}]", layers.iter().map(layer).collect::<Vec<_>>().join(", "));
+        }
     }
     for d in &discs {
         let _ = writeln!(w, "\n[[disc]]\nname = {}\nnode = {}", quote(&d.name), d.n);
@@ -405,7 +427,7 @@ pub fn rotor_file(text: &str, file: &str, name: &str) -> Result<String, RotorFil
     // Fixed-interface modes: twelve, or as many as the interior has (two a
     // node and two more a node off the boundary).
     let boundary: std::collections::BTreeSet<usize> = probes.keys().copied().collect();
-    let nodes = shafts.len() + 1;
+    let nodes = sections.len() + 1;
     let modes = 12.min(2 * (nodes + nodes - boundary.len()));
     let _ = writeln!(w, "\n[reduction]\nmodes = {modes}");
     Ok(out)

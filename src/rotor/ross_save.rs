@@ -39,14 +39,27 @@ pub fn ross_file(rotor: &Rotor, alpha_beta: [f64; 2], tables: &[Vec<Coefficients
     let _ = writeln!(w, "[parameters]\ndefault_damping_ratio = 0.0");
     let _ = writeln!(w, "alpha = {}\nbeta = {}", num(alpha_beta[0]), num(alpha_beta[1]));
     let tag = |i: usize, e: &super::Element| e.tag.clone().unwrap_or_else(|| format!("Shaft Element {i}"));
-    for (i, e) in rotor.elements.iter().enumerate() {
-        let _ = writeln!(w, "\n[\"ShaftElement_{}\"]", tag(i, e));
-        let _ = writeln!(w, "L = {}", num(e.length));
-        let _ = writeln!(w, "idl = {}\nodl = {}", num(e.inner[0]), num(e.outer[0]));
-        let _ = writeln!(w, "idr = {}\nodr = {}", num(e.inner[1]), num(e.outer[1]));
+    // Every layer of a section an element of its own at the section's n
+    // (ROSS adds them), with its material.
+    let sections = || {
+        rotor.elements.iter().enumerate().flat_map(move |(i, e)| {
+            let first = (tag(i, e), e.outer, e.inner, e.material);
+            let layers = e
+                .layers
+                .iter()
+                .enumerate()
+                .map(move |(k, l)| (format!("{} layer {}", tag(i, e), k + 2), l.outer, l.inner, l.material));
+            std::iter::once(first).chain(layers).map(move |s| (i, e.length, s))
+        })
+    };
+    for (i, length, (tag, outer, inner, _)) in sections() {
+        let _ = writeln!(w, "\n[\"ShaftElement_{tag}\"]");
+        let _ = writeln!(w, "L = {}", num(length));
+        let _ = writeln!(w, "idl = {}\nodl = {}", num(inner[0]), num(outer[0]));
+        let _ = writeln!(w, "idr = {}\nodr = {}", num(inner[1]), num(outer[1]));
         let _ = writeln!(w, "n = {i}\naxial_force = 0\ntorque = 0");
         let _ = writeln!(w, "shear_effects = true\nrotary_inertia = true\ngyroscopic = true");
-        let _ = writeln!(w, "shear_method_calc = \"cowper\"\ntag = {}\nalpha = 0.0\nbeta = 0.0", quote(&tag(i, e)));
+        let _ = writeln!(w, "shear_method_calc = \"cowper\"\ntag = {}\nalpha = 0.0\nbeta = 0.0", quote(&tag));
     }
     for d in &rotor.discs {
         let e = &d.element;
@@ -93,10 +106,10 @@ pub fn ross_file(rotor: &Rotor, alpha_beta: [f64; 2], tables: &[Vec<Coefficients
         let _ = writeln!(w, "kxx = {kx}\nkyy = {ky}\ncxx = {cx}\ncyy = {cy}");
         let _ = writeln!(w, "n = {n}\nscale_factor = 1\ntag = {}", quote(&support));
     }
-    for (i, e) in rotor.elements.iter().enumerate() {
-        let m = &rotor.materials[e.material];
+    for (_, _, (tag, _, _, material)) in sections() {
+        let m = &rotor.materials[material];
         let g = m.material.youngs_modulus / (2.0 * (1.0 + m.material.poisson_ratio));
-        let _ = writeln!(w, "\n[\"ShaftElement_{}\".material]", tag(i, e));
+        let _ = writeln!(w, "\n[\"ShaftElement_{tag}\".material]");
         let _ = writeln!(w, "name = {}\nrho = {}", quote(&m.name), num(m.material.density));
         let _ = writeln!(w, "E = {}\nG_s = {}", num(m.material.youngs_modulus), num(g));
     }
