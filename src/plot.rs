@@ -43,6 +43,9 @@ pub enum Style {
     Dots,
     /// A dashed line through the points.
     Dashed,
+    /// A thin grey line, out of the legend and the palette (a polar
+    /// plot's circles).
+    Grid,
 }
 
 /// One named set of points.
@@ -255,6 +258,25 @@ fn dash(points: &[(f64, f64)], scale: (f64, f64), on: f64, off: f64) -> Vec<Vec<
     out
 }
 
+/// A text drawn at a point of a chart, in its units (a speed by a point
+/// of a locus, a circle's radius).
+#[derive(Clone, Debug)]
+pub struct Note {
+    /// Where, in the chart's units.
+    pub at: (f64, f64),
+    /// What.
+    pub text: String,
+}
+
+/// One panel of a picture of several: a chart and its notes.
+#[derive(Clone, Debug)]
+pub struct Panel<'a> {
+    /// The chart (its title is the panel's).
+    pub chart: Chart<'a>,
+    /// Texts on it.
+    pub notes: Vec<Note>,
+}
+
 /// Draws `chart` as a PNG at `path` (1200 × 800, or 1000 × 1000 with
 /// `equal_aspect`).
 pub fn line_chart(path: &Path, chart: &Chart) -> Result<(), String> {
@@ -262,7 +284,33 @@ pub fn line_chart(path: &Path, chart: &Chart) -> Result<(), String> {
     let (w, h) = if chart.equal_aspect { (SQUARE, SQUARE) } else { (WIDTH, HEIGHT) };
     let root = BitMapBackend::new(path, (w, h)).into_drawing_area();
     root.fill(&WHITE).map_err(err(path))?;
+    draw_chart(&root, chart, &[]).map_err(err(path))?;
+    root.present().map_err(err(path))?;
+    Ok(())
+}
 
+/// Draws `panels` as a PNG at `path`: a grid of `columns` panels each
+/// `size` pixels, under the picture's `title`.
+pub fn panels(path: &Path, title: &str, columns: usize, size: (u32, u32), panels: &[Panel]) -> Result<(), String> {
+    ensure_font();
+    let columns = columns.max(1);
+    let rows = panels.len().div_ceil(columns).max(1);
+    let (w, h) = (size.0 * columns as u32, size.1 * rows as u32 + TITLE_AREA);
+    let root = BitMapBackend::new(path, (w, h)).into_drawing_area();
+    root.fill(&WHITE).map_err(err(path))?;
+    let (title_area, body) = root.split_vertically(TITLE_AREA);
+    draw_title(&title_area, title, w).map_err(err(path))?;
+    for (area, panel) in body.split_evenly((rows, columns)).iter().zip(panels) {
+        draw_chart(area, &panel.chart, &panel.notes).map_err(err(path))?;
+    }
+    root.present().map_err(err(path))?;
+    Ok(())
+}
+
+/// Draws `chart` with its `notes` in `area`.
+fn draw_chart(area: &DrawingArea<BitMapBackend<'_>, Shift>, chart: &Chart, notes: &[Note]) -> Result<(), String> {
+    let fail = |e: &dyn std::fmt::Display| e.to_string();
+    let (w, h) = area.dim_in_pixel();
     let all =
         || chart.series.iter().flat_map(|s| s.points.iter().copied()).filter(|p| p.0.is_finite() && p.1.is_finite());
     let mut x_range = chart.x_range.unwrap_or_else(|| padded(bounds(all().map(|p| p.0)), 0.02));
@@ -286,15 +334,15 @@ pub fn line_chart(path: &Path, chart: &Chart) -> Result<(), String> {
         y_range = widen(y_range, ph);
     }
 
-    let (title_area, body) = root.split_vertically(TITLE_AREA);
-    draw_title(&title_area, chart.title, w).map_err(err(path))?;
+    let (title_area, body) = area.split_vertically(TITLE_AREA);
+    draw_title(&title_area, chart.title, w).map_err(|e| fail(&e))?;
 
     let mut ctx = ChartBuilder::on(&body)
         .margin(MARGIN)
         .x_label_area_size(X_LABEL_AREA)
         .y_label_area_size(Y_LABEL_AREA)
         .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
-        .map_err(err(path))?;
+        .map_err(|e| fail(&e))?;
     let (xs, ys) = (x_range.1 - x_range.0, y_range.1 - y_range.0);
     let x_fmt = move |v: &f64| tick_label(*v, xs);
     let y_fmt = move |v: &f64| tick_label(*v, ys);
@@ -310,11 +358,13 @@ pub fn line_chart(path: &Path, chart: &Chart) -> Result<(), String> {
         .light_line_style(RGBColor(235, 235, 235))
         .bold_line_style(RGBColor(210, 210, 210))
         .draw()
-        .map_err(err(path))?;
+        .map_err(|e| fail(&e))?;
 
     let mut any_legend = false;
-    for (i, s) in chart.series.iter().enumerate() {
-        let colour = series_colour(i);
+    let mut coloured = 0;
+    for s in &chart.series {
+        let colour = if s.style == Style::Grid { RGBColor(170, 170, 170) } else { series_colour(coloured) };
+        coloured += usize::from(s.style != Style::Grid);
         let legend_style = match s.style {
             Style::Points | Style::Dots => colour.filled(),
             _ => colour.stroke_width(3),
@@ -323,7 +373,7 @@ pub fn line_chart(path: &Path, chart: &Chart) -> Result<(), String> {
         // the legend entry.
         let mut labelled = false;
         let mut label = |anno: &mut plotters::chart::SeriesAnno<'_, BitMapBackend<'_>>| {
-            if !labelled && !s.name.is_empty() {
+            if !labelled && !s.name.is_empty() && s.style != Style::Grid {
                 labelled = true;
                 any_legend = true;
                 let st = legend_style;
@@ -344,14 +394,14 @@ pub fn line_chart(path: &Path, chart: &Chart) -> Result<(), String> {
                 let pts: Vec<_> = s.points.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
                 let anno = ctx
                     .draw_series(pts.into_iter().map(|p| Circle::new(p, radius, colour.filled())))
-                    .map_err(err(path))?;
+                    .map_err(|e| fail(&e))?;
                 label(anno);
             }
-            Style::Line => {
+            Style::Line | Style::Grid => {
                 // Segment by segment: plotters joins a thick polyline with
                 // mitres, which spike where the line turns back sharply.
                 for run in finite_runs(&s.points) {
-                    let style = colour.stroke_width(2);
+                    let style = colour.stroke_width(if s.style == Style::Grid { 1 } else { 2 });
                     let segments: Vec<_> = if run.len() == 1 {
                         vec![vec![run[0], run[0]]]
                     } else {
@@ -359,7 +409,7 @@ pub fn line_chart(path: &Path, chart: &Chart) -> Result<(), String> {
                     };
                     let anno = ctx
                         .draw_series(segments.into_iter().map(|seg| PathElement::new(seg, style)))
-                        .map_err(err(path))?;
+                        .map_err(|e| fail(&e))?;
                     label(anno);
                 }
             }
@@ -369,7 +419,7 @@ pub fn line_chart(path: &Path, chart: &Chart) -> Result<(), String> {
                     let dashes = dash(&run, scale, 12.0, 7.0);
                     let anno = ctx
                         .draw_series(dashes.into_iter().map(|d| PathElement::new(d, colour.stroke_width(2))))
-                        .map_err(err(path))?;
+                        .map_err(|e| fail(&e))?;
                     label(anno);
                 }
             }
@@ -382,9 +432,10 @@ pub fn line_chart(path: &Path, chart: &Chart) -> Result<(), String> {
             .border_style(BLACK)
             .label_font((FONT, TICK_SIZE))
             .draw()
-            .map_err(err(path))?;
+            .map_err(|e| fail(&e))?;
     }
-    root.present().map_err(err(path))?;
+    let style = (FONT, TICK_SIZE).into_font().color(&BLACK);
+    ctx.draw_series(notes.iter().map(|n| Text::new(n.text.clone(), n.at, style.clone()))).map_err(|e| fail(&e))?;
     Ok(())
 }
 
@@ -445,11 +496,55 @@ pub fn waterfall(
     amplitudes_m: &[Vec<f64>],
 ) -> Result<(), String> {
     ensure_font();
+    let root = BitMapBackend::new(path, (WIDTH, 900)).into_drawing_area();
+    root.fill(&WHITE).map_err(err(path))?;
+    draw_waterfall(&root, title, speeds_rpm, freqs_hz, amplitudes_m, false).map_err(err(path))?;
+    root.present().map_err(err(path))
+}
+
+/// One waterfall of a picture of several.
+pub struct WaterfallPanel<'a> {
+    /// Its title.
+    pub title: String,
+    /// Each row's speed, rpm.
+    pub speeds_rpm: &'a [f64],
+    /// Each column's frequency, Hz.
+    pub freqs_hz: &'a [f64],
+    /// Amplitude at each speed and frequency, m.
+    pub amplitudes_m: &'a [Vec<f64>],
+}
+
+/// Full-spectrum waterfalls ([`waterfall`]'s, over negative frequencies as
+/// well, `−2.5×` to `2.5×` the highest running frequency, the backward
+/// order lines drawn too) one above the other under `title`.
+pub fn full_waterfalls(path: &Path, title: &str, panels: &[WaterfallPanel]) -> Result<(), String> {
+    ensure_font();
+    let h = 700 * panels.len().max(1) as u32 + TITLE_AREA;
+    let root = BitMapBackend::new(path, (WIDTH, h)).into_drawing_area();
+    root.fill(&WHITE).map_err(err(path))?;
+    let (title_area, body) = root.split_vertically(TITLE_AREA);
+    draw_title(&title_area, title, WIDTH).map_err(err(path))?;
+    for (area, p) in body.split_evenly((panels.len().max(1), 1)).iter().zip(panels) {
+        draw_waterfall(area, &p.title, p.speeds_rpm, p.freqs_hz, p.amplitudes_m, true).map_err(err(path))?;
+    }
+    root.present().map_err(err(path))
+}
+
+/// Draws a waterfall in `area` (`full`: over negative frequencies too).
+fn draw_waterfall(
+    area: &DrawingArea<BitMapBackend<'_>, Shift>,
+    title: &str,
+    speeds_rpm: &[f64],
+    freqs_hz: &[f64],
+    amplitudes_m: &[Vec<f64>],
+    full: bool,
+) -> Result<(), String> {
+    let fail = |e: &dyn std::fmt::Display| e.to_string();
     if speeds_rpm.is_empty() || freqs_hz.is_empty() {
-        return Err(format!("cannot draw {}: no data", path.display()));
+        return Err("no data".into());
     }
     if amplitudes_m.len() != speeds_rpm.len() || amplitudes_m.iter().any(|a| a.len() != freqs_hz.len()) {
-        return Err(format!("cannot draw {}: amplitudes do not match speeds × frequencies", path.display()));
+        return Err("amplitudes do not match speeds × frequencies".into());
     }
     // Rows sorted by speed.
     let mut order: Vec<usize> = (0..speeds_rpm.len()).collect();
@@ -461,14 +556,14 @@ pub fn waterfall(
     let max_run_hz = speeds.iter().fold(0.0f64, |m, s| m.max(s.abs() / 60.0));
     let f_max_data = *f_edges.last().expect("non-empty");
     let f_hi = if max_run_hz > 0.0 { (2.5 * max_run_hz).min(f_max_data) } else { f_max_data };
-    let f_lo = f_edges[0].max(0.0).min(f_hi);
+    let f_lo = if full { -f_hi } else { f_edges[0].max(0.0).min(f_hi) };
     let (s_lo, s_hi) = (s_edges[0], *s_edges.last().expect("non-empty"));
 
     // Colour scale in µm, log10.
     let peak_um = amplitudes_m
         .iter()
         .flat_map(|row| {
-            row.iter().zip(freqs_hz).filter(|(_, &f)| f > 0.0 && f >= f_lo && f <= f_hi).map(|(a, _)| a * 1e6)
+            row.iter().zip(freqs_hz).filter(|(_, &f)| f != 0.0 && f >= f_lo && f <= f_hi).map(|(a, _)| a * 1e6)
         })
         .filter(|a| a.is_finite())
         .fold(0.0f64, f64::max);
@@ -480,11 +575,9 @@ pub fn waterfall(
         viridis(t)
     };
 
-    let (w, h) = (WIDTH, 900u32);
-    let root = BitMapBackend::new(path, (w, h)).into_drawing_area();
-    root.fill(&WHITE).map_err(err(path))?;
-    let (title_area, body) = root.split_vertically(TITLE_AREA);
-    draw_title(&title_area, title, w).map_err(err(path))?;
+    let (w, _) = area.dim_in_pixel();
+    let (title_area, body) = area.split_vertically(TITLE_AREA);
+    draw_title(&title_area, title, w).map_err(|e| fail(&e))?;
     let (main, bar) = body.split_horizontally(w - 170);
 
     let mut ctx = ChartBuilder::on(&main)
@@ -492,8 +585,8 @@ pub fn waterfall(
         .x_label_area_size(X_LABEL_AREA)
         .y_label_area_size(Y_LABEL_AREA)
         .build_cartesian_2d(f_lo..f_hi, s_lo..s_hi)
-        .map_err(err(path))?;
-    ctx.plotting_area().fill(&viridis(0.0)).map_err(err(path))?;
+        .map_err(|e| fail(&e))?;
+    ctx.plotting_area().fill(&viridis(0.0)).map_err(|e| fail(&e))?;
 
     let mut cells = Vec::new();
     for (row, &i) in order.iter().enumerate() {
@@ -506,7 +599,7 @@ pub fn waterfall(
             cells.push(Rectangle::new([(x0, y0), (x1, y1)], colour_of(amplitudes_m[i][j]).filled()));
         }
     }
-    ctx.draw_series(cells).map_err(err(path))?;
+    ctx.draw_series(cells).map_err(|e| fail(&e))?;
 
     let fs = (f_hi - f_lo, s_hi - s_lo);
     let x_fmt = move |v: &f64| tick_label(*v, fs.0);
@@ -520,30 +613,48 @@ pub fn waterfall(
         .y_label_formatter(&y_fmt)
         .disable_mesh()
         .draw()
-        .map_err(err(path))?;
+        .map_err(|e| fail(&e))?;
 
-    // Order lines, f = k · speed / 60, each labelled at its top end.
-    for (k, name) in [(0.5, "½X"), (1.0, "1X"), (2.0, "2X")] {
+    // Order lines, f = k · speed / 60, each labelled at its top end (the
+    // full spectrum's backward ones too, at negative frequencies).
+    let forward = [(0.5, "½X"), (1.0, "1X"), (2.0, "2X")];
+    let backward = [(-0.5, "−½X"), (-1.0, "−1X"), (-2.0, "−2X")];
+    for &(k, name) in forward.iter().chain(if full { &backward[..] } else { &[] }) {
         let line: Vec<(f64, f64)> = [s_lo, s_hi].iter().map(|&s| (k * s.abs() / 60.0, s)).collect();
         let scale = pixel_scale(ctx.plotting_area().dim_in_pixel(), (f_lo, f_hi), (s_lo, s_hi));
         ctx.draw_series(
             dash(&line, scale, 12.0, 7.0).into_iter().map(|d| PathElement::new(d, WHITE.mix(0.75).stroke_width(1))),
         )
-        .map_err(err(path))?;
-        // Label where the line leaves the plot (top edge or right edge).
+        .map_err(|e| fail(&e))?;
+        // Label where the line leaves the plot (top edge or a side).
         let (mut lx, mut ly) = (k * s_hi.abs() / 60.0, s_hi);
-        if lx > f_hi {
-            lx = f_hi;
-            ly = f_hi * 60.0 / k;
+        let side = if k > 0.0 { f_hi } else { f_lo };
+        if lx.abs() > side.abs() {
+            lx = side;
+            ly = side * 60.0 / k;
         }
-        if lx >= f_lo && ly >= s_lo {
-            // Right of the line's end, where the line (rising to the right)
-            // is not; left of it at the right edge.
-            let pos = ctx.backend_coord(&(lx, ly));
-            let right_edge = ctx.backend_coord(&(f_hi, ly)).0;
-            let x = if pos.0 + 40 < right_edge { pos.0 + 8 } else { pos.0 - 36 };
+        if lx >= f_lo && lx <= f_hi && ly >= s_lo {
+            // Outside the line's end, where the line is not; inside it at
+            // the edge.
+            // (the chart's coordinates are the picture's, the text's the area's)
+            let base = main.get_base_pixel();
+            let to_area = |p: (i32, i32)| (p.0 - base.0, p.1 - base.1);
+            let pos = to_area(ctx.backend_coord(&(lx, ly)));
+            let (left_edge, right_edge) =
+                (to_area(ctx.backend_coord(&(f_lo, ly))).0, to_area(ctx.backend_coord(&(f_hi, ly))).0);
+            let x = if k > 0.0 {
+                if pos.0 + 40 < right_edge {
+                    pos.0 + 8
+                } else {
+                    pos.0 - 36
+                }
+            } else if pos.0 - 48 > left_edge {
+                pos.0 - 48
+            } else {
+                pos.0 + 8
+            };
             main.draw(&Text::new(name.to_string(), (x, pos.1 + 6), (FONT, LABEL_SIZE).into_font().color(&WHITE)))
-                .map_err(err(path))?;
+                .map_err(|e| fail(&e))?;
         }
     }
 
@@ -557,7 +668,7 @@ pub fn waterfall(
         .margin_right(10)
         .y_label_area_size(100)
         .build_cartesian_2d(0.0..1.0, (lo_um..hi_um).log_scale())
-        .map_err(err(path))?;
+        .map_err(|e| fail(&e))?;
     let steps = 200;
     let mut strip = Vec::with_capacity(steps);
     for k in 0..steps {
@@ -568,7 +679,7 @@ pub fn waterfall(
             viridis((k as f64 + 0.5) / steps as f64).filled(),
         ));
     }
-    bar_ctx.draw_series(strip).map_err(err(path))?;
+    bar_ctx.draw_series(strip).map_err(|e| fail(&e))?;
     let bar_fmt = |v: &f64| {
         if *v >= 1.0 {
             format!("{v:.0}")
@@ -586,8 +697,7 @@ pub fn waterfall(
         .label_style((FONT, TICK_SIZE))
         .y_label_formatter(&bar_fmt)
         .draw()
-        .map_err(err(path))?;
-    root.present().map_err(err(path))?;
+        .map_err(|e| fail(&e))?;
     Ok(())
 }
 

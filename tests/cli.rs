@@ -178,9 +178,16 @@ fn assert_runup_outputs(dir: &Path, samples: usize, to_rpm: f64) {
         "journal_right_y_waterfall",
         "disc2_tracks",
         "journal_right_tracks",
+        "bode",
+        "polar",
+        "centreline",
+        "full-spectrum",
+        "orbits",
     ] {
         assert_png(&dir.join(format!("{name}.png")));
     }
+    let monitor = std::fs::read_to_string(dir.join("monitor.csv")).unwrap();
+    assert!(monitor.starts_with("time_s,window_revolutions,speed_rpm,disc1_x_gap_m,"), "{}", &monitor[..80]);
     let tracks = std::fs::read_to_string(dir.join("tracks.csv")).unwrap();
     assert!(tracks.starts_with("time_s,speed_rpm,disc2_x_half_x_m,disc2_x_1x_m,disc2_x_2x_m,"));
     assert!(tracks.lines().count() > 5);

@@ -13,6 +13,8 @@ pub mod export_ross;
 pub mod fmu;
 pub mod import_ross;
 pub mod modes;
+pub mod monitor_plots;
+pub mod monitoring;
 pub mod report;
 pub mod rotor;
 pub mod rotor_file;
@@ -251,6 +253,43 @@ impl AnySimulator {
             AnySimulator::Reduced(s) => s.outputs(),
             AnySimulator::Full(s) => s.outputs(),
         }
+    }
+
+    /// [`Simulator::readings`].
+    pub fn readings(&self) -> rotorbed_core::Readings {
+        match self {
+            AnySimulator::Reduced(s) => s.readings(),
+            AnySimulator::Full(s) => s.readings(),
+        }
+    }
+
+    /// [`Simulator::monitor`] over `window` revolutions, with the run's
+    /// alarms ([`monitoring::settings`]).
+    pub fn monitor(&self, window: usize) -> Result<monitoring::RunMonitor, CliError> {
+        let channels = match self {
+            AnySimulator::Reduced(s) => s.channels(),
+            AnySimulator::Full(s) => s.channels(),
+        };
+        let settings = monitoring::settings(&channels.clearances);
+        match self {
+            AnySimulator::Reduced(s) => s.monitor(window, settings),
+            AnySimulator::Full(s) => s.monitor(window, settings),
+        }
+        .map_err(|e| format!("--monitor-revolutions: {e}"))
+    }
+
+    /// [`Simulator::step_monitored`].
+    pub fn step_monitored(
+        &mut self,
+        interval: f64,
+        speed: f64,
+        monitor: &mut monitoring::RunMonitor,
+    ) -> Result<(), CliError> {
+        match self {
+            AnySimulator::Reduced(s) => s.step_monitored(interval, speed, monitor),
+            AnySimulator::Full(s) => s.step_monitored(interval, speed, monitor),
+        }
+        .map_err(|e| e.to_string())
     }
 }
 

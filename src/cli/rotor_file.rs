@@ -10,6 +10,7 @@ use rotorbed_core::params::RPM;
 use rotorbed_core::reduced::{N_DOF, N_NONLINEAR, N_PAIRS};
 use rotorbed_core::{Readings, Simulator};
 
+use super::monitoring::{self, Log, Names, RunMonitor};
 use super::{CliError, Faults, ModelKind, RunOptions};
 use crate::core_model::{core_model, exact_core_model, CoreModel, GeneralSimulator, H_MAX};
 use crate::rotor::Rotor;
@@ -36,6 +37,10 @@ pub struct RotorRun {
     pub probes: Vec<String>,
     /// The rubs' names, in the order of [`Readings::rub_force`].
     pub rubs: Vec<String>,
+    /// The film bearings' names, in the file's order (a monitor's journals).
+    pub journals: Vec<String>,
+    /// The pedestals' names, in the file's order.
+    pub pedestals: Vec<String>,
     model: Model,
 }
 
@@ -70,7 +75,14 @@ pub fn load(run: &RunOptions, path: &Path) -> Result<RotorRun, CliError> {
         Model::Exact(m) => (m.probes.clone(), m.rubs.clone()),
         Model::Padded(m) => (m.probes.clone(), m.rubs.clone()),
     };
-    Ok(RotorRun { name: rotor.name.clone(), probes, rubs, model })
+    let journals = rotor
+        .bearings
+        .iter()
+        .filter(|b| matches!(b.law, crate::rotor::BearingLaw::Film(_)))
+        .map(|b| b.name.clone())
+        .collect();
+    let pedestals = rotor.pedestals.iter().map(|p| p.name.clone()).collect();
+    Ok(RotorRun { name: rotor.name.clone(), probes, rubs, journals, pedestals, model })
 }
 
 impl RotorRun {
@@ -95,6 +107,17 @@ impl RotorRun {
         })
     }
 
+    /// The names of what a monitor of this rotor watches.
+    pub fn monitor_names(&self) -> Names {
+        let both = |list: &[String]| list.iter().map(|n| (n.clone(), n.clone())).collect();
+        Names {
+            probes: both(&self.probes),
+            journals: both(&self.journals),
+            rubs: both(&self.rubs),
+            pedestals: both(&self.pedestals),
+        }
+    }
+
     /// Each probe's signals as (file stem, name for people): the probe's
     /// name for both.
     pub fn places(&self) -> Vec<(String, String)> {
@@ -116,6 +139,34 @@ impl RotorSimulator {
         match self {
             RotorSimulator::Exact(s) => s.step(interval, speed),
             RotorSimulator::Padded(s) => s.step(interval, speed),
+        }
+    }
+
+    /// [`Simulator::monitor`] over `window` revolutions, with the run's
+    /// alarms ([`monitoring::settings`]).
+    pub fn monitor(&self, window: usize) -> Result<RunMonitor, CliError> {
+        let channels = match self {
+            RotorSimulator::Exact(s) => s.channels(),
+            RotorSimulator::Padded(s) => s.channels(),
+        };
+        let settings = monitoring::settings(&channels.clearances);
+        match self {
+            RotorSimulator::Exact(s) => s.monitor(window, settings),
+            RotorSimulator::Padded(s) => s.monitor(window, settings),
+        }
+        .map_err(|e| format!("--monitor-revolutions: {e}"))
+    }
+
+    /// [`Simulator::step_monitored`].
+    pub fn step_monitored(
+        &mut self,
+        interval: f64,
+        speed: f64,
+        monitor: &mut RunMonitor,
+    ) -> Result<(), rotorbed_core::StepError> {
+        match self {
+            RotorSimulator::Exact(s) => s.step_monitored(interval, speed, monitor),
+            RotorSimulator::Padded(s) => s.step_monitored(interval, speed, monitor),
         }
     }
 
@@ -180,6 +231,16 @@ pub struct Schedule<F: Fn(f64) -> f64> {
 /// Runs `sim` through `schedule`, recording every probe, rub, the rotor
 /// angle and the drive torque.
 pub fn record<F: Fn(f64) -> f64>(sim: &mut RotorSimulator, s: &Schedule<F>) -> Result<RotorRecord, CliError> {
+    record_monitored(sim, s, None)
+}
+
+/// [`record`], feeding `monitor` through the recorded samples (not the
+/// settling) and logging its indicators at each completed revolution.
+pub fn record_monitored<F: Fn(f64) -> f64>(
+    sim: &mut RotorSimulator,
+    s: &Schedule<F>,
+    mut monitor: Option<(&mut RunMonitor, &mut Log)>,
+) -> Result<RotorRecord, CliError> {
     for _ in 0..s.settle {
         sim.step(s.dt, s.settle_rpm * RPM).map_err(|e| format!("settling at {} rpm: {e}", s.settle_rpm))?;
     }
@@ -197,7 +258,11 @@ pub fn record<F: Fn(f64) -> f64>(sim: &mut RotorSimulator, s: &Schedule<F>) -> R
     for k in 1..=samples {
         let t = k as f64 * s.dt;
         let rpm = (s.speed_rpm)(t);
-        sim.step(s.dt, rpm * RPM).map_err(|e| format!("at {:.4} s ({rpm} rpm): {e}", s.t0 + t))?;
+        let stepped = match monitor.as_mut() {
+            Some((m, log)) => sim.step_monitored(s.dt, rpm * RPM, m).inspect(|_| log.after_step(s.t0 + t, m)),
+            None => sim.step(s.dt, rpm * RPM),
+        };
+        stepped.map_err(|e| format!("at {:.4} s ({rpm} rpm): {e}", s.t0 + t))?;
         let r = sim.readings();
         rec.time.push(s.t0 + t);
         rec.speed_rpm.push(rpm);

@@ -8,6 +8,8 @@ use std::path::PathBuf;
 
 use rotorbed_core::params::RPM;
 
+use super::monitor_plots::{self, Samples};
+use super::monitoring::{self, Log, Names};
 use super::report::{
     check_band_threshold, column, order_chart, paper_places, print_bands, signals_of, write_bands, BandSignal,
 };
@@ -86,6 +88,18 @@ pub struct Args {
     /// looseness; `--params` may set `gravity` and `solver.*` only.
     #[arg(long, value_name = "FILE.toml")]
     pub rotor: Option<PathBuf>,
+    /// Revolutions in the monitor's window (even, 2 to 64): the monitor
+    /// (docs/monitoring.md) is fed at every internal step and its
+    /// indicators written at every completed revolution to `monitor.csv`,
+    /// drawn in `bode.png`, `polar.png`, `centreline.png` and `orbits.png`
+    /// (with `full-spectrum.png` from the samples).
+    #[arg(long, default_value_t = monitoring::DEFAULT_REVOLUTIONS)]
+    pub monitor_revolutions: usize,
+    /// Speeds of the orbits in `orbits.png`, rpm, comma separated (at most
+    /// 6, within the run's): by default 30 %, 60 % and 90 % of the way
+    /// from `--from-rpm` to `--to-rpm`.
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    pub orbit_rpm: Vec<f64>,
 }
 
 /// The default window of the short-time spectra for a run-up whose running
@@ -208,7 +222,24 @@ fn check(args: &Args) -> Result<(), CliError> {
     if args.track_revolutions < 4 || args.track_revolutions % 2 == 1 {
         return Err(format!("--track-revolutions must be even and at least 4, got {}", args.track_revolutions));
     }
-    Ok(())
+    monitoring::check_revolutions(args.monitor_revolutions)?;
+    monitor_plots::check_orbit_speeds(&args.orbit_rpm, args.from_rpm, args.to_rpm)
+}
+
+/// The orbits' speeds, rpm: the given ones or the defaults.
+fn orbit_speeds(args: &Args) -> Vec<f64> {
+    if args.orbit_rpm.is_empty() {
+        monitor_plots::default_orbit_speeds(args.from_rpm, args.to_rpm)
+    } else {
+        args.orbit_rpm.clone()
+    }
+}
+
+/// Samples in each short-time spectrum for a record of `n` samples.
+fn spectrum_len(args: &Args, n: usize) -> usize {
+    let rate_hz = (args.to_rpm - args.from_rpm).abs() / 60.0 / args.duration;
+    let window = args.window.unwrap_or_else(|| default_window(rate_hz).min(args.duration));
+    ((window * args.sample_rate).round() as usize).clamp(16, n.max(16))
 }
 
 /// A recorded run-up as its analyses read it.
@@ -222,6 +253,11 @@ struct Ramp<'a> {
     /// Each place's x then y at each sample, m (the order of
     /// [`signals_of`]).
     signals: &'a [Vec<f64>],
+    /// Every probe's x and y at each sample, m.
+    probes: &'a [[Vec<f64>; 2]],
+    /// The monitor's log and its channels' names.
+    log: &'a Log,
+    names: &'a Names,
 }
 
 /// What a run-up prints besides what every run-up does.
@@ -249,11 +285,19 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         let run = rotor_file::load(&args.run, path)?;
         std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
         let started = std::time::Instant::now();
-        let (run, rec) = with_big_stack(move || -> Result<_, CliError> {
+        let window = args.monitor_revolutions;
+        let (run, rec, log, names) = with_big_stack(move || -> Result<_, CliError> {
             let mut sim = run.simulator(from)?;
-            let schedule = Schedule { dt: 1.0 / rate, settle, settle_rpm: from, samples, t0: 0.0, speed_rpm: ramp_rpm };
-            let rec = rotor_file::record(&mut sim, &schedule)?;
-            Ok((run, rec))
+            let dt = 1.0 / rate;
+            // (the monitor starts after the settling: its samples are the record's)
+            let settling = Schedule { dt, settle, settle_rpm: from, samples: 0, t0: 0.0, speed_rpm: ramp_rpm };
+            rotor_file::record(&mut sim, &settling)?;
+            let mut monitor = Box::new(sim.monitor(window)?);
+            let mut log = Log::new(&monitor);
+            let names = run.monitor_names().for_monitor(&monitor);
+            let schedule = Schedule { dt, settle: 0, settle_rpm: from, samples, t0: 0.0, speed_rpm: ramp_rpm };
+            let rec = rotor_file::record_monitored(&mut sim, &schedule, Some((&mut monitor, &mut log)))?;
+            Ok((run, rec, log, names))
         })?;
         let wall = started.elapsed().as_secs_f64();
         rotor_file::write_csv(&csv, &run, &rec)?;
@@ -266,31 +310,49 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             places,
         };
         let signals: Vec<Vec<f64>> = rec.probes.iter().flat_map(|[x, y]| [x.clone(), y.clone()]).collect();
-        let ramp = Ramp { time: &rec.time, speed_rpm: &rec.speed_rpm, angle: &rec.angle, signals: &signals };
+        let ramp = Ramp {
+            time: &rec.time,
+            speed_rpm: &rec.speed_rpm,
+            angle: &rec.angle,
+            signals: &signals,
+            probes: &rec.probes,
+            log: &log,
+            names: &names,
+        };
         return analyse(args, &ramp, &report);
     }
     let params = run_parameters(args.run.params.as_deref(), args.run.faults, args.from_rpm)?;
     std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
 
     let started = std::time::Instant::now();
-    let kind = args.run.model;
-    let (time, speed_rpm, outputs) = with_big_stack(move || -> Result<_, CliError> {
+    let (kind, window) = (args.run.model, args.monitor_revolutions);
+    let (time, speed_rpm, outputs, probes, log, names) = with_big_stack(move || -> Result<_, CliError> {
         let mut sim = AnySimulator::new(kind, params)?;
         let dt = 1.0 / rate;
         for _ in 0..settle {
             sim.step(dt, from * RPM).map_err(|e| format!("settling at {from} rpm: {e}"))?;
         }
+        let mut monitor = Box::new(sim.monitor(window)?);
+        let mut log = Log::new(&monitor);
+        let names = Names::paper().for_monitor(&monitor);
         let (mut time, mut speed, mut outputs) =
             (Vec::with_capacity(samples), Vec::with_capacity(samples), Vec::with_capacity(samples));
+        let mut probes = vec![[Vec::with_capacity(samples), Vec::with_capacity(samples)]; names.probes.len()];
         for k in 1..=samples {
             let t = k as f64 * dt;
             let rpm = ramp_rpm(t);
-            sim.step(dt, rpm * RPM).map_err(|e| format!("at {t:.4} s of the run-up ({rpm:.0} rpm): {e}"))?;
+            sim.step_monitored(dt, rpm * RPM, &mut monitor)
+                .map_err(|e| format!("at {t:.4} s of the run-up ({rpm:.0} rpm): {e}"))?;
+            log.after_step(t, &monitor);
             time.push(t);
             speed.push(rpm);
             outputs.push(sim.outputs());
+            for (c, p) in probes.iter_mut().zip(&sim.readings().probes) {
+                c[0].push(p[0]);
+                c[1].push(p[1]);
+            }
         }
-        Ok((time, speed, outputs))
+        Ok((time, speed, outputs, probes, log, names))
     })?;
     let wall = started.elapsed().as_secs_f64();
     {
@@ -313,7 +375,16 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         label,
     };
     let angle = column(|o| o.rotor_angle);
-    analyse(args, &Ramp { time: &time, speed_rpm: &speed_rpm, angle: &angle, signals: &signals }, &report)
+    let ramp = Ramp {
+        time: &time,
+        speed_rpm: &speed_rpm,
+        angle: &angle,
+        signals: &signals,
+        probes: &probes,
+        log: &log,
+        names: &names,
+    };
+    analyse(args, &ramp, &report)
 }
 
 /// The waterfalls, order tracks and bands of a recorded run-up.
@@ -324,8 +395,7 @@ fn analyse(args: &Args, ramp: &Ramp, report: &Report) -> Result<(), CliError> {
     let names: Vec<String> = described.iter().map(|s| s.0.clone()).collect();
     // Short-time spectra, half-overlapping Hann windows.
     let rate_hz = (to - from).abs() / 60.0 / duration;
-    let window = args.window.unwrap_or_else(|| default_window(rate_hz).min(duration));
-    let len = ((window * rate).round() as usize).clamp(16, ramp.time.len().max(16));
+    let len = spectrum_len(args, ramp.time.len());
     let hop = (len / 2).max(1);
     // A component's frequency moves by ±half its drift across a window; 1X
     // drifts by ḟ_r T, in bins ḟ_r T².
@@ -397,7 +467,17 @@ fn analyse(args: &Args, ramp: &Ramp, report: &Report) -> Result<(), CliError> {
             print_bands(&described[s].1, args.band_threshold, &grid, &column(&cells, s));
         }
     }
-    say!("\nwrote the waterfalls, tracks and bands to {}", args.out.display());
+    monitoring::write_csv(&args.out, ramp.names, ramp.log)?;
+    let samples = Samples { time: ramp.time, speed_rpm: ramp.speed_rpm, angle: ramp.angle, probes: ramp.probes, rate };
+    let run = monitor_plots::Run { label, names: ramp.names, log: ramp.log, samples };
+    monitor_plots::draw(&args.out, &run, &orbit_speeds(args), len)?;
+    say!(
+        "monitor: {} revolutions logged ({} with a full window of {}) to monitor.csv; bode.png, polar.png, centreline.png, full-spectrum.png, orbits.png",
+        ramp.log.rows.len(),
+        ramp.log.full().count(),
+        ramp.log.window
+    );
+    say!("\nwrote the waterfalls, tracks, bands and monitor pictures to {}", args.out.display());
     Ok(())
 }
 
