@@ -1,35 +1,54 @@
 """Downscales a PNG by an integer factor (box average) for the README:
-reads it through `convert FILE.png ppm:-`, writes an 8-bit RGB PNG with
-each row's "up" filter and zlib at level 9. Usage:
+reads an 8-bit RGB(A) PNG, writes an 8-bit RGB PNG with each row's "up"
+filter and zlib at level 9 (the standard library only). Usage:
 python3 scripts/downscale_png.py IN.png OUT.png FACTOR"""
 import struct
-import subprocess
 import sys
 import zlib
 
 
-def read_ppm(path):
-    data = subprocess.run(["convert", path, "ppm:-"], check=True, capture_output=True).stdout
-    fields, pos = [], 0
-    while len(fields) < 4:
-        while data[pos : pos + 1].isspace():
-            pos += 1
-        if data[pos : pos + 1] == b"#":
-            pos = data.index(b"\n", pos) + 1
-            continue
-        end = pos
-        while not data[end : end + 1].isspace():
-            end += 1
-        fields.append(data[pos:end])
-        pos = end
-    assert fields[0] == b"P6" and fields[3] == b"255", fields
-    w, h = int(fields[1]), int(fields[2])
-    return w, h, data[pos + 1 : pos + 1 + 3 * w * h]
+def read_png(path):
+    """Width, height and RGB bytes of an 8-bit, non-interlaced RGB or RGBA
+    PNG (what the plots are), decoded with zlib and the five row filters."""
+    data = open(path, "rb").read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", f"{path}: not a PNG"
+    pos, idat, header = 8, b"", None
+    while pos < len(data):
+        (n,) = struct.unpack(">I", data[pos : pos + 4])
+        kind, body = data[pos + 4 : pos + 8], data[pos + 8 : pos + 8 + n]
+        if kind == b"IHDR":
+            header = struct.unpack(">IIBBBBB", body)
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + n
+    w, h, depth, colour, _, _, interlace = header
+    assert depth == 8 and colour in (2, 6) and interlace == 0, f"{path}: {header}"
+    bpp = 3 if colour == 2 else 4
+    raw, stride = zlib.decompress(idat), w * bpp
+    out, prev = bytearray(), bytearray(stride)
+    for y in range(h):
+        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1 : (y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - bpp] if i >= bpp else 0
+            b, c = prev[i], prev[i - bpp] if i >= bpp else 0
+            if f == 1:
+                line[i] = (line[i] + a) & 0xFF
+            elif f == 2:
+                line[i] = (line[i] + b) & 0xFF
+            elif f == 3:
+                line[i] = (line[i] + (a + b) // 2) & 0xFF
+            elif f == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 0xFF
+        out.extend(line if bpp == 3 else bytes(v for k, v in enumerate(line) if k % 4 != 3))
+        prev = line
+    return w, h, bytes(out)
 
 
 def main():
     src, dst, k = sys.argv[1], sys.argv[2], int(sys.argv[3])
-    w, h, px = read_ppm(src)
+    w, h, px = read_png(src)
     ow, oh = w // k, h // k
     rows = []
     for y in range(oh):
