@@ -76,11 +76,20 @@ fn modules_depend_one_way() {
             check_file(&file, module, &mut bad);
             seen += 1;
         }
-        let dir = src.join(module);
-        if dir.is_dir() {
+        // Every file under the module's folder, at any depth.
+        let mut dirs = vec![src.join(module)];
+        while let Some(dir) = dirs.pop() {
+            if !dir.is_dir() {
+                continue;
+            }
             for entry in std::fs::read_dir(&dir).unwrap() {
-                check_file(&entry.unwrap().path(), module, &mut bad);
-                seen += 1;
+                let path = entry.unwrap().path();
+                if path.is_dir() {
+                    dirs.push(path);
+                } else {
+                    check_file(&path, module, &mut bad);
+                    seen += 1;
+                }
             }
         }
     }
