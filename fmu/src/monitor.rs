@@ -67,7 +67,7 @@ impl MonitorParameters {
             if v.fract() == 0.0 && (lo..=hi).contains(&v) {
                 Ok(v as usize)
             } else {
-                Err(format!("parameter `{name}` = {v}: must be {what}"))
+                Err(format!("parameter `{name}` = {v} is invalid: it must be {what}"))
             }
         };
         let window = whole(
@@ -79,23 +79,28 @@ impl MonitorParameters {
         )?;
         if window % 2 != 0 {
             return Err(format!(
-                "parameter `monitor.window` = {}: must be even (½X has a period of two revolutions)",
+                "parameter `monitor.window` = {} is invalid: it must be even (½X has a period of two revolutions)",
                 self.window
             ));
         }
         let delay = whole("alarm.delay", self.delay, 1.0, 1000.0, "a whole number of revolutions from 1 to 1000")?;
         if !(0.0..1.0).contains(&self.hysteresis) {
-            return Err(format!("parameter `alarm.hysteresis` = {}: must be at least 0 and below 1", self.hysteresis));
+            return Err(format!(
+                "parameter `alarm.hysteresis` = {} is invalid: it must be at least 0 and below 1",
+                self.hysteresis
+            ));
         }
         for (name, levels) in [("alarm.direct", self.direct), ("alarm.one_x", self.once)] {
             for (field, v) in [("alert", levels.alert), ("danger", levels.danger)] {
                 if !(v.is_finite() && v >= 0.0) {
-                    return Err(format!("parameter `{name}.{field}` = {v}: must be a level of 0 (off) or more, m"));
+                    return Err(format!(
+                        "parameter `{name}.{field}` = {v} is invalid: it must be a level of 0 (off) or more, m"
+                    ));
                 }
             }
             if levels.alert > 0.0 && levels.danger > 0.0 && levels.danger < levels.alert {
                 return Err(format!(
-                    "parameter `{name}.danger` = {}: must not be below `{name}.alert` = {}",
+                    "parameter `{name}.danger` = {} is invalid: it must not be below `{name}.alert` = {}",
                     levels.danger, levels.alert
                 ));
             }

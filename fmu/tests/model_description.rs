@@ -8,8 +8,59 @@ use rotorbed_core::{Outputs, Parameters};
 use rotorbed_fmu::description::{self, Version};
 use rotorbed_fmu::instance::LOG_CATEGORIES;
 use rotorbed_fmu::rotorbed::{
-    Rotorbed, REAL_OUTPUTS, RUB_CONTACT_NAME, VR_BOOLEAN_PARAMETERS, VR_REAL_PARAMETERS, VR_RUB_CONTACT, VR_SPEED,
+    Rotorbed, REAL_OUTPUTS, RUB_CONTACT_NAME, VR_BOOLEAN_PARAMETERS, VR_MONITOR_OUTPUTS, VR_MONITOR_PARAMETERS,
+    VR_REAL_PARAMETERS, VR_RUB_CONTACT, VR_SPEED,
 };
+
+type Expected = (&'static str, &'static str, Option<String>, Option<String>);
+
+/// The monitor's outputs of the paper rotor as docs/fmu.md lists them, in
+/// value-reference order from 300: (name, type, unit).
+fn monitor_outputs() -> Vec<(String, &'static str, Option<String>)> {
+    let probes = ["disc1", "disc2", "journal_left", "journal_right", "pedestal"];
+    let real = |n: String, u: &str| (n, "Real", Some(u.to_string()));
+    let mut out = Vec::new();
+    for p in probes {
+        for d in ["x", "y"] {
+            out.push(real(format!("{p}.{d}.gap"), "m"));
+            out.push(real(format!("{p}.{d}.direct"), "m"));
+            for o in ["half_x", "one_x", "two_x", "three_x"] {
+                out.push(real(format!("{p}.{d}.{o}.amplitude"), "m"));
+                out.push(real(format!("{p}.{d}.{o}.phase"), "rad"));
+            }
+        }
+        out.push(real(format!("{p}.smax"), "m"));
+        out.push(real(format!("{p}.one_x.forward"), "m"));
+        out.push(real(format!("{p}.one_x.backward"), "m"));
+    }
+    for b in ["bearing_left", "bearing_right"] {
+        out.push(real(format!("{b}.eccentricity"), "1"));
+        out.push(real(format!("{b}.attitude"), "rad"));
+    }
+    out.push(real("rub.contact_fraction".into(), "1"));
+    out.push(real("rub.impacts".into(), "1"));
+    out.push(real("pedestal.lift_fraction".into(), "1"));
+    out.push(real("monitor.speed".into(), "rad/s"));
+    out.push(real("monitor.revolutions".into(), "1"));
+    for p in probes {
+        out.push((format!("{p}.alert"), "Boolean", None));
+        out.push((format!("{p}.danger"), "Boolean", None));
+    }
+    out.push(("monitor.ready".into(), "Boolean", None));
+    out
+}
+
+/// The monitor's parameters, from 500: (name, type, unit, start).
+const MONITOR_PARAMETERS: [(&str, &str, Option<&str>, &str); 8] = [
+    ("monitor.window", "Real", Some("1"), "8.0"),
+    ("alarm.delay", "Real", Some("1"), "3.0"),
+    ("alarm.hysteresis", "Real", Some("1"), "0.05"),
+    ("alarm.direct.alert", "Real", Some("m"), "0.0"),
+    ("alarm.direct.danger", "Real", Some("m"), "0.0"),
+    ("alarm.one_x.alert", "Real", Some("m"), "0.0"),
+    ("alarm.one_x.danger", "Real", Some("m"), "0.0"),
+    ("alarm.direct.iso", "Boolean", None, "true"),
+];
 
 fn committed(path: &str) -> String {
     let p = format!("{}/../modelDescription/{path}", env!("CARGO_MANIFEST_DIR"));
@@ -34,7 +85,7 @@ fn committed_xml_is_the_generated_one() {
 }
 
 /// What the core's tables say a variable is: (type, causality, unit, start).
-fn expected(name: &str, vr: u32) -> (&'static str, &'static str, Option<String>, Option<String>) {
+fn expected(name: &str, vr: u32) -> Expected {
     let d = Parameters::default();
     if vr == 0 {
         return ("Real", "independent", Some("s".into()), None);
@@ -64,6 +115,18 @@ fn expected(name: &str, vr: u32) -> (&'static str, &'static str, Option<String>,
     if let Some(p) = vr.checked_sub(VR_BOOLEAN_PARAMETERS).and_then(|i| BOOLEAN_PARAMETERS.get(i as usize)) {
         assert_eq!(name, p.name);
         return ("Boolean", "parameter", None, Some((p.get)(&d).to_string()));
+    }
+    if let Some((n, ty, unit)) =
+        vr.checked_sub(VR_MONITOR_OUTPUTS).and_then(|i| monitor_outputs().get(i as usize).cloned())
+    {
+        assert_eq!(name, n);
+        return (ty, "output", unit, None);
+    }
+    if let Some((n, ty, unit, start)) =
+        vr.checked_sub(VR_MONITOR_PARAMETERS).and_then(|i| MONITOR_PARAMETERS.get(i as usize))
+    {
+        assert_eq!(name, *n);
+        return (ty, "parameter", unit.map(String::from), Some(start.to_string()));
     }
     panic!("{name}: value reference {vr} is not one of the code's")
 }
@@ -101,7 +164,16 @@ fn every_variable_agrees_with_the_core_tables() {
         // The variables: FMI 2.0 ScalarVariable with a typed child, FMI 3.0 typed elements.
         let mv = root.children().find(|n| n.has_tag_name("ModelVariables")).expect("ModelVariables");
         let vars: Vec<_> = mv.children().filter(|n| n.is_element()).collect();
-        assert_eq!(vars.len(), 1 + 1 + REAL_OUTPUTS.len() + 1 + REAL_PARAMETERS.len() + BOOLEAN_PARAMETERS.len());
+        assert_eq!(
+            vars.len(),
+            1 + 1
+                + REAL_OUTPUTS.len()
+                + 1
+                + REAL_PARAMETERS.len()
+                + BOOLEAN_PARAMETERS.len()
+                + monitor_outputs().len()
+                + MONITOR_PARAMETERS.len()
+        );
         let mut vrs = Vec::new();
         let mut outputs = Vec::new();
         for (index, v) in vars.iter().enumerate() {

@@ -28,7 +28,7 @@ static void *open_library(const char *path) { return dlopen(path, RTLD_NOW | RTL
 static void *symbol(void *lib, const char *name) { return dlsym(lib, name); }
 #endif
 
-#define MAX_OUTPUTS 64
+#define MAX_OUTPUTS 512
 
 static void *lib;
 

@@ -24,12 +24,15 @@ def read_csv(data):
     return header, rows
 
 
-@pytest.mark.parametrize("fmu,model,inp,outputs", [(FMU, "rotorbed", "speed", 14), (FMU3, "rotorbed", "speed", 14),
-                                                  (DRIVE, "rotorbed_drive", "load_torque", 8)],
+@pytest.mark.parametrize("fmu,model,inp", [(FMU, "rotorbed", "speed"), (FMU3, "rotorbed", "speed"),
+                                           (DRIVE, "rotorbed_drive", "load_torque")],
                          ids=["fmi2", "fmi3", "drive"])
-def test_reference_results_are_reproduced_by_simulating_the_fmu(fmu, model, inp, outputs):
+def test_reference_results_are_reproduced_by_simulating_the_fmu(fmu, model, inp):
     """fmpy simulates the experiment of the manifest from the stimuli; every
-    output at every communication point equals the reference bit for bit."""
+    output (of the model description) at every communication point equals
+    the reference bit for bit."""
+    from fmpy import read_model_description
+    outputs = sum(v.causality == "output" for v in read_model_description(str(fmu)).modelVariables)
     with zipfile.ZipFile(fmu) as z:
         manifest = z.read(f"{LS}/fmi-ls-manifest.xml").decode()
         assert 'fmi-ls:fmi-ls-name="org.fmi-standard.fmi-ls-ref"' in manifest

@@ -45,8 +45,11 @@ def test_interface_is_the_documented_one():
     assert float(md.defaultExperiment.stopTime) == 10.0
     assert [c.name for c in md.logCategories] == [
         "logEvents", "logStatusWarning", "logStatusDiscard", "logStatusError", "logStatusFatal", "logAll"]
-    # Every parameter of the core's table (25 Real, 3 Boolean) is there.
-    assert sum(1 for x in md.modelVariables if x.causality == "parameter") == 28
+    # Every parameter of the core's table (25 Real, 3 Boolean) is there, and
+    # the monitor's 8 (docs/fmu.md).
+    assert sum(1 for x in md.modelVariables if x.causality == "parameter") == 28 + 8
+    assert v["monitor.window"].start == "8.0" and v["alarm.direct.iso"].start == "true"
+    assert v["disc2.x.one_x.phase"].unit == "rad" and v["disc2.alert"].type == "Boolean"
     # FMI 3.0: the same variables, value references and start values; unique references.
     md3 = read_model_description(str(FMU3))
     same = [(x.name, x.valueReference, x.causality, x.variability, x.start) for x in md.modelVariables]

@@ -106,6 +106,8 @@ SPECIFIC = {
     "looseness.gap": -1e-6, "pedestal.mass": -1.0, "pedestal.damping": -1.0, "rayleigh.xi1": 1.0,
     "rayleigh.xi2": -0.01, "gravity": math.inf, "initial_speed": math.nan, "solver.time_step": 0.0,
     "solver.newmark_beta": 0.2, "solver.newmark_gamma": 0.4,
+    "monitor.window": 7.0, "alarm.delay": 0.0, "alarm.hysteresis": 1.0, "alarm.direct.alert": -1e-6,
+    "alarm.direct.danger": -1e-6, "alarm.one_x.alert": math.inf, "alarm.one_x.danger": -1.0,
 }
 
 

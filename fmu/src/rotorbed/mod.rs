@@ -4,8 +4,9 @@
 //!
 //! Value references: 1 the input `speed`, 2–13 the first twelve real
 //! outputs, 14 `rub.contact`, 15 `drive.torque`, 100 + i the core's
-//! `REAL_PARAMETERS[i]`, 200 + i its `BOOLEAN_PARAMETERS[i]` (0 is the
-//! shell's `time`).
+//! `REAL_PARAMETERS[i]`, 200 + i its `BOOLEAN_PARAMETERS[i]`, from 300 the
+//! monitor's outputs and from 500 its parameters ([`crate::monitor`]); 0
+//! is the shell's `time`.
 
 use std::sync::OnceLock;
 
@@ -13,6 +14,7 @@ use rotorbed_core::params::{BOOLEAN_PARAMETERS, REAL_PARAMETERS, RPM};
 use rotorbed_core::{Outputs, Parameters, Simulator, State};
 
 use crate::model::{DisplayUnit, Experiment, Kind, Model, ModelInfo, ReferenceExperiment, StepFailure, Variable};
+use crate::monitor::{self, MonitorParameters, MonitorReadings, Names, RotorMonitor};
 pub use crate::speed::Inputs;
 use crate::speed::{speed_input, speed_step};
 
@@ -24,6 +26,19 @@ pub const VR_RUB_CONTACT: u32 = 14;
 pub const VR_REAL_PARAMETERS: u32 = 100;
 /// First value reference of the Boolean parameters.
 pub const VR_BOOLEAN_PARAMETERS: u32 = 200;
+/// First value reference of the monitor's outputs.
+pub const VR_MONITOR_OUTPUTS: u32 = 300;
+/// First value reference of the monitor's parameters.
+pub const VR_MONITOR_PARAMETERS: u32 = 500;
+
+/// The parameters: the core's, and the monitor's.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RotorbedParameters {
+    /// The rotor's, the faults', the run's.
+    pub core: Parameters,
+    /// The monitor's window and alarms.
+    pub monitor: MonitorParameters,
+}
 
 /// A real output: name, value reference, unit, description, and how to
 /// read it from the core's [`Outputs`].
@@ -73,10 +88,13 @@ pub const REAL_OUTPUTS: [RealOutput; 13] = [
 /// Name of the Boolean output.
 pub const RUB_CONTACT_NAME: &str = "rub.contact";
 
-/// The rotor: the core's simulator and its outputs at the present state.
+/// The rotor: the core's simulator, its monitor, and their outputs at the
+/// present state.
 pub struct Rotorbed {
     sim: Box<Simulator>,
     outputs: Outputs,
+    monitor: Box<RotorMonitor>,
+    monitoring: MonitorReadings,
 }
 
 impl Rotorbed {
@@ -85,9 +103,9 @@ impl Rotorbed {
         &self.outputs
     }
 
-    fn set(&mut self, state: State) {
-        self.sim.set_state(state);
+    fn read(&mut self) {
         self.outputs = self.sim.outputs();
+        self.monitoring = MonitorReadings::of(&self.monitor);
     }
 }
 
@@ -117,7 +135,11 @@ fn variables() -> Vec<Variable<Rotorbed>> {
             name: p.name,
             value_reference: VR_REAL_PARAMETERS + i as u32,
             description: p.description,
-            kind: Kind::RealParameter { unit: p.unit, get: Box::new(p.get), set: Box::new(p.set) },
+            kind: Kind::RealParameter {
+                unit: p.unit,
+                get: Box::new(move |q: &RotorbedParameters| (p.get)(&q.core)),
+                set: Box::new(move |q: &mut RotorbedParameters, x| (p.set)(&mut q.core, x)),
+            },
         });
     }
     for (i, p) in BOOLEAN_PARAMETERS.iter().enumerate() {
@@ -125,14 +147,41 @@ fn variables() -> Vec<Variable<Rotorbed>> {
             name: p.name,
             value_reference: VR_BOOLEAN_PARAMETERS + i as u32,
             description: p.description,
-            kind: Kind::BooleanParameter { get: Box::new(p.get), set: Box::new(p.set) },
+            kind: Kind::BooleanParameter {
+                get: Box::new(move |q: &RotorbedParameters| (p.get)(&q.core)),
+                set: Box::new(move |q: &mut RotorbedParameters, x| (p.set)(&mut q.core, x)),
+            },
         });
     }
+    let names = Names {
+        probes: ["disc1", "disc2", "journal_left", "journal_right", "pedestal"].map(|p| (p.into(), [true; 2])).into(),
+        journals: vec!["bearing_left".into(), "bearing_right".into()],
+        rubs: vec!["rub".into()],
+        pedestals: vec!["pedestal".into()],
+    };
+    let mut vr = VR_MONITOR_OUTPUTS - 1;
+    v.extend(monitor::outputs::<Rotorbed>(
+        &names,
+        &mut || {
+            vr += 1;
+            vr
+        },
+        |m| &m.monitoring,
+    ));
+    let mut vr = VR_MONITOR_PARAMETERS - 1;
+    v.extend(monitor::parameters::<Rotorbed>(
+        &mut || {
+            vr += 1;
+            vr
+        },
+        |q| &q.monitor,
+        |q| &mut q.monitor,
+    ));
     v
 }
 
 impl Model for Rotorbed {
-    type Parameters = Parameters;
+    type Parameters = RotorbedParameters;
     type Inputs = Inputs;
     /// Its variables are written in the code.
     type Definition = ();
@@ -160,8 +209,9 @@ impl Model for Rotorbed {
         Ok(&())
     }
 
+    /// The simulator's state, then the monitor's.
     fn state_bytes(_: &()) -> usize {
-        State::BYTES
+        State::BYTES + monitor::state_bytes()
     }
 
     fn variables(_: &'static ()) -> &'static [Variable<Self>] {
@@ -169,8 +219,8 @@ impl Model for Rotorbed {
         VARIABLES.get_or_init(variables)
     }
 
-    fn default_parameters(_: &()) -> Parameters {
-        Parameters::default()
+    fn default_parameters(_: &()) -> RotorbedParameters {
+        RotorbedParameters::default()
     }
 
     fn default_inputs() -> Inputs {
@@ -179,10 +229,14 @@ impl Model for Rotorbed {
 
     /// The rotor at rest in its static equilibrium at `initial_speed`; every
     /// parameter is checked, also those an option leaves unused.
-    fn new(_: &'static (), parameters: &Parameters) -> Result<Self, String> {
-        let sim = Box::new(Simulator::new(*parameters).map_err(|e| e.to_string())?);
-        let outputs = sim.outputs();
-        Ok(Self { sim, outputs })
+    fn new(_: &'static (), parameters: &RotorbedParameters) -> Result<Self, String> {
+        let sim = Box::new(Simulator::new(parameters.core).map_err(|e| e.to_string())?);
+        // The ISO levels' cap: the diametral clearance of the films.
+        let (window, settings) = parameters.monitor.settings(2.0 * parameters.core.bearing.clearance)?;
+        let monitor = Box::new(sim.monitor(window, settings).map_err(|e| format!("monitor: {e}"))?);
+        let mut m = Self { outputs: sim.outputs(), sim, monitor, monitoring: MonitorReadings::default() };
+        m.read();
+        Ok(m)
     }
 
     /// The speed starts the step at `inputs.speed` (a jump from the speed
@@ -191,18 +245,41 @@ impl Model for Rotorbed {
     /// angular acceleration is `rates.speed` over the step (0: held).
     fn step(&mut self, h: f64, inputs: &Inputs, rates: &Inputs) -> Result<(), StepFailure> {
         let finite = |sim: &Simulator| sim.outputs().values().iter().all(|x| x.is_finite());
-        let result = speed_step(&mut self.sim, h, inputs.speed, rates.speed, finite, Simulator::step_from);
-        self.outputs = self.sim.outputs();
+        let before = self.monitor.clone();
+        let monitor = &mut self.monitor;
+        let result = speed_step(&mut self.sim, h, inputs.speed, rates.speed, finite, |sim, h, a, b| {
+            sim.step_from_monitored(h, a, b, monitor)
+        });
+        if result.is_err() {
+            self.monitor = before;
+        }
+        self.read();
         result
     }
 
     fn state(&self) -> Vec<u8> {
-        self.sim.state().to_bytes().to_vec()
+        let mut out = self.sim.state().to_bytes().to_vec();
+        let at = out.len();
+        out.resize(at + monitor::state_bytes(), 0);
+        let _ = self.monitor.write_bytes(&mut out[at..]);
+        out
     }
 
     fn set_state(&mut self, bytes: &[u8]) -> Result<(), String> {
-        let s = State::from_bytes(bytes).map_err(|e| format!("serialized FMU state: {e}"))?;
-        self.set(s);
+        if bytes.len() != Self::state_bytes(&()) {
+            return Err(format!(
+                "serialized FMU state: {} bytes where the rotor's state has {}",
+                bytes.len(),
+                Self::state_bytes(&())
+            ));
+        }
+        let (sim, saved) = bytes.split_at(State::BYTES);
+        let s = State::from_bytes(sim).map_err(|e| format!("serialized FMU state: {e}"))?;
+        let mut m = (*self.monitor).clone();
+        m.read_bytes(saved).map_err(|e| format!("serialized FMU state: {e}"))?;
+        self.sim.set_state(s);
+        *self.monitor = m;
+        self.read();
         Ok(())
     }
 }
