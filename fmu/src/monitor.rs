@@ -137,6 +137,15 @@ impl MonitorReadings {
             ready: monitor.ready(),
         }
     }
+
+    /// Reads `monitor` again after a step: its indicators and alarms change
+    /// only when a revolution completes, so only then (or when `changed`:
+    /// a new model, a state set) are they computed.
+    pub fn refresh(&mut self, monitor: &RotorMonitor, changed: bool) {
+        if changed || monitor.revolutions() != self.revolutions {
+            *self = Self::of(monitor);
+        }
+    }
 }
 
 /// Size of a monitor's byte form, bytes (the same for every rotor).

@@ -87,9 +87,10 @@ pub struct RotorFile {
 }
 
 impl RotorFile {
-    fn read(&mut self) {
+    /// Reads the outputs again (`changed`: the monitor was set, not stepped).
+    fn read(&mut self, changed: bool) {
         self.readings = self.sim.readings();
-        self.monitoring = MonitorReadings::of(&self.monitor);
+        self.monitoring.refresh(&self.monitor, changed);
     }
 }
 
@@ -341,7 +342,7 @@ impl Model for RotorFile {
             monitor,
             monitoring: MonitorReadings::default(),
         };
-        m.read();
+        m.read(true);
         Ok(m)
     }
 
@@ -359,7 +360,7 @@ impl Model for RotorFile {
         if result.is_err() {
             self.monitor = before;
         }
-        self.read();
+        self.read(false);
         result
     }
 
@@ -385,7 +386,7 @@ impl Model for RotorFile {
         m.read_bytes(monitor).map_err(|e| format!("serialized FMU state: {e}"))?;
         self.sim.set_state(s);
         *self.monitor = m;
-        self.read();
+        self.read(true);
         Ok(())
     }
 }

@@ -103,9 +103,10 @@ impl Rotorbed {
         &self.outputs
     }
 
-    fn read(&mut self) {
+    /// Reads the outputs again (`changed`: the monitor was set, not stepped).
+    fn read(&mut self, changed: bool) {
         self.outputs = self.sim.outputs();
-        self.monitoring = MonitorReadings::of(&self.monitor);
+        self.monitoring.refresh(&self.monitor, changed);
     }
 }
 
@@ -235,7 +236,7 @@ impl Model for Rotorbed {
         let (window, settings) = parameters.monitor.settings(2.0 * parameters.core.bearing.clearance)?;
         let monitor = Box::new(sim.monitor(window, settings).map_err(|e| format!("monitor: {e}"))?);
         let mut m = Self { outputs: sim.outputs(), sim, monitor, monitoring: MonitorReadings::default() };
-        m.read();
+        m.read(true);
         Ok(m)
     }
 
@@ -253,7 +254,7 @@ impl Model for Rotorbed {
         if result.is_err() {
             self.monitor = before;
         }
-        self.read();
+        self.read(false);
         result
     }
 
@@ -279,7 +280,7 @@ impl Model for Rotorbed {
         m.read_bytes(saved).map_err(|e| format!("serialized FMU state: {e}"))?;
         self.sim.set_state(s);
         *self.monitor = m;
-        self.read();
+        self.read(true);
         Ok(())
     }
 }
