@@ -38,7 +38,21 @@ memory.x, and the internal step h (s):
      "flash_bytes": {"m4f": ..., "m7": ...}, "ram_budget_bytes": ...,
      "stack_bytes": {...}, "simulator_bytes": ..., "time_step_s": ...,
      "rotor": name, "sizes": {"H": ..., "N": ..., "NL": ...} (an image's),
-     "capacities": "compact" or "full"}
+     "capacities": "compact" or "full",
+     "monitor": {"m7": {"steady_8000": {"step": ..., "step_alone": ...,
+                                        "worst_step": ..., "worst_step_without_revolution": ...,
+                                        "indicators": ...}, "rubbing_3000": ..., "ramp": ...},
+                 "m4f": {...}, "monitor_bytes": ...}}
+
+`monitor`: the indicators' cost. Instructions per internal step of the
+monitored runs (`Simulator::step_monitored`, window 8 revolutions) against
+the same run's steps alone (`step_alone`, the unmonitored run of the key);
+the worst step of the run (after the first: the step in which a
+revolution completes, the window is summed and the alarms run), the worst
+step in which none completes, and the worst call of `Monitor::indicators`
+(once a revolution, for the telemetry), each timed on its own (resolution
+40 instructions, one `ticks()` read included); `monitor_bytes`:
+size_of::<Monitor>() (in RAM, counted in `ram_bytes`).
 """
 import json
 import os
@@ -63,6 +77,10 @@ QEMU = ["-nographic", "-monitor", "none", "-serial", "none",
 RUN_KEYS = {"steady8000": "steady_8000", "rubbing3000": "rubbing_3000", "ramp8000": "ramp",
             "const3000": "startup_3000", "const4500": "startup_4500", "const8000": "startup_8000",
             "ramp3000": "startup_ramp_3000"}
+# JSON key of each monitored run (the firmware's `mrun`), and the run it is
+# the monitored twin of.
+MON_KEYS = {"msteady8000": "steady_8000", "mrubbing3000": "rubbing_3000", "mramp8000": "ramp",
+            "mconst3000": "startup_3000", "mconst8000": "startup_8000", "mramp3000": "startup_ramp_3000"}
 
 
 def write_image(rotor, say):
@@ -105,7 +123,8 @@ def measure(say, image=None, m7_opt=None):
     size_tool = shutil.which("arm-none-eabi-size") or shutil.which("llvm-size")
     with open(os.path.join(HERE, "memory.x")) as f:
         ram_budget = int(re.search(r"RAM\s*:.*LENGTH\s*=\s*(\d+)K", f.read()).group(1)) * 1024
-    result = {"ram_bytes": {}, "flash_bytes": {}, "stack_bytes": {}, "ram_budget_bytes": ram_budget}
+    result = {"ram_bytes": {}, "flash_bytes": {}, "stack_bytes": {}, "ram_budget_bytes": ram_budget,
+              "monitor": {}}
     for key, name, machine, cpu, profile, tdir, extra in VARIANTS:
         say(f"== {name} on QEMU {machine}")
         build = ["cargo", "build", "--profile", profile, "--target-dir", tdir] + extra
@@ -147,17 +166,21 @@ def measure(say, image=None, m7_opt=None):
         static_ram = sec.get(".data", 0) + sec.get(".bss", 0) + sec.get(".uninit", 0)
         result["stack_bytes"][key] = stack
         result["ram_bytes"][key] = static_ram + stack
-        result["simulator_bytes"] = int(get["size"][2])
+        sizes = {l[1]: int(l[2]) for l in lines if l[0] == "size"}
+        result["simulator_bytes"] = sizes["simulator"]
+        result["monitor"]["monitor_bytes"] = sizes["monitor"]
         say(f"  peak stack (printed + timed passes): {stack} B of {get['stack'][2]} B;"
             f" size_of::<Simulator>() = {get['size'][2]} B; stack on entry to main {get['main'][2]} B")
         say(f"  RAM: static {static_ram} B + peak stack {stack} B = {static_ram + stack} B"
             f" ({(static_ram + stack) / 1024:.1f} KiB) of {ram_budget} B")
-        steps, per_run = None, {}
+        steps, per_run, monitored = {}, {}, {}
         for l in lines:
             if l[0] == "h":
                 result["time_step_s"] = struct.unpack("<d", int(l[1], 16).to_bytes(8, "little"))[0]
             if l[0] == "run":
-                steps = int(l[3])
+                steps[l[1]] = int(l[3])
+            if l[0] == "mrun":
+                steps[l[1]] = int(l[4])
             if l[0] == "rotor":
                 result["rotor"] = l[1]
                 result["sizes"] = {"H": int(l[2]), "N": int(l[3]), "NL": int(l[4])}
@@ -166,11 +189,26 @@ def measure(say, image=None, m7_opt=None):
         for l in lines:
             if l[0] == "ticks":
                 new, first, rest = (int(x) * per_tick for x in l[2:5])
-                per_step = rest / (steps - 1)
-                per_run[RUN_KEYS.get(l[1], l[1])] = round(per_step)
+                n = steps[l[1]]
+                per_step = rest / (n - 1)
+                if l[1] in MON_KEYS:
+                    monitored.setdefault(MON_KEYS[l[1]], {})["step"] = round(per_step)
+                else:
+                    per_run[RUN_KEYS.get(l[1], l[1])] = round(per_step)
                 say(f"  instructions {l[1]}: building {new}, first step {first},"
-                    f" each of the other {steps - 1} steps {per_step:.1f}")
+                    f" each of the other {n - 1} steps {per_step:.1f}")
+            if l[0] == "worst":
+                worst, k, plain, ind = int(l[2]) * per_tick, int(l[3]), int(l[4]) * per_tick, int(l[5]) * per_tick
+                monitored.setdefault(MON_KEYS[l[1]], {}).update(
+                    {"worst_step": worst, "worst_step_without_revolution": plain, "indicators": ind})
+                say(f"  monitored {l[1]}: worst step {worst} (step {k}), worst without a revolution {plain},"
+                    f" Monitor::indicators {ind}")
+        for run, m in monitored.items():
+            m["step_alone"] = per_run.get(run)
+            say(f"  monitor {run}: {m['step']} instructions a step against {m['step_alone']} alone"
+                f" (+{m['step'] - m['step_alone']})")
         result[key] = per_run
+        result["monitor"][key] = monitored
     return result
 
 

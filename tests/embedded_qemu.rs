@@ -18,7 +18,130 @@ use std::process::Command;
 use rotorbed::core_model::{image, ImageSizes};
 use rotorbed::rotor::Rotor;
 use rotorbed_core::image::Image;
+use rotorbed_core::layout::MAX_PROBES;
+use rotorbed_core::monitor::{AlarmSettings, Indicators, Monitor};
+use rotorbed_core::params::RPM;
 use rotorbed_core::{Outputs, Parameters, RotorModel, Simulator, State};
+
+/// The firmware's monitor: window and ring of 8 revolutions
+/// (embedded/src/main.rs; the host's probe capacity, which reads the same).
+const WINDOW: usize = 8;
+type Mon = Monitor<MAX_PROBES, 8>;
+
+/// A monitored run of the firmware (`mrun` line) replayed on the host: the
+/// simulator, its monitor (started at the first step, after the `start`
+/// state), the steps done, and the `mp` lines the host expects next.
+struct Monitored<const N: usize, const H: usize, const NL: usize> {
+    name: String,
+    rpm: [f64; 2],
+    steps: u32,
+    sim: Simulator<N, H, NL>,
+    monitor: Option<Mon>,
+    k: u32,
+    expected: std::collections::VecDeque<String>,
+}
+
+impl<const N: usize, const H: usize, const NL: usize> Monitored<N, H, NL> {
+    /// From an `mrun` line's words and the simulator built at its initial speed.
+    fn new(w: &[&str], sim: impl FnOnce(f64) -> Simulator<N, H, NL>) -> Self {
+        let rpm = [f64::from_bits(bits(w[2])), f64::from_bits(bits(w[3]))];
+        let steps = w[4].parse().unwrap();
+        Self {
+            name: w[1].to_string(),
+            rpm,
+            steps,
+            sim: sim(rpm[0] * RPM),
+            monitor: None,
+            k: 0,
+            expected: Default::default(),
+        }
+    }
+
+    /// Steps to step `k` (the firmware's speeds), checking that a
+    /// revolution completed at `k` only when `revolution` says so.
+    fn step_to(&mut self, k: u32, h: f64, revolution_at_k: bool) {
+        let monitor = self.monitor.get_or_insert_with(|| {
+            self.sim.monitor(WINDOW, AlarmSettings::iso(&self.sim.channels())).expect("host monitor")
+        });
+        while self.k < k {
+            self.k += 1;
+            let rpm = self.rpm[0] + (self.rpm[1] - self.rpm[0]) * (self.k as f64 / self.steps as f64);
+            let before = monitor.revolutions();
+            self.sim.step_monitored(h, rpm * RPM, monitor).expect("host step");
+            let completed = monitor.revolutions() != before;
+            assert_eq!(
+                completed,
+                revolution_at_k && self.k == k,
+                "{}: step {}: a revolution completed on one side only",
+                self.name,
+                self.k
+            );
+        }
+    }
+
+    /// The `m` line the host computes after step `k` (and its `mp` lines,
+    /// kept to compare next), as the firmware formats them.
+    fn indicator_line(&mut self, k: u32) -> String {
+        let monitor = self.monitor.as_ref().expect("monitor started");
+        let ind: Indicators<MAX_PROBES> = monitor.indicators();
+        let b = |v: f64| format!(" {:016x}", v.to_bits());
+        let (um, deg) = (1e6, 180.0 / std::f64::consts::PI);
+        let rev = monitor.revolutions();
+        let mut m = format!("m {} {k} {rev} {}{}", self.name, ind.revolutions, b(ind.speed / RPM));
+        for j in &ind.journals {
+            m += &(b(j.eccentricity) + &b(j.attitude * deg));
+        }
+        for &c in &ind.contact {
+            m += &b(c);
+        }
+        for &n in &ind.impacts {
+            m += &format!(" {n}");
+        }
+        for &l in &ind.lift {
+            m += &b(l);
+        }
+        for (i, (p, a)) in ind.probes.iter().zip(&monitor.alarms().probes).enumerate() {
+            let mut line = format!("mp {} {rev} {i} {} {}", self.name, a.alert() as u8, a.danger() as u8);
+            for axis in &p.axes {
+                let (once, half) = (axis.orders[1], axis.orders[0]);
+                line += &(b(once.amplitude * um) + &b(once.phase * deg) + &b(half.amplitude * um));
+                line += &(b(axis.direct * um) + &b(axis.gap * um));
+            }
+            line += &b(p.smax * um);
+            self.expected.push_back(line);
+        }
+        m
+    }
+
+    /// Compares one of the run's lines (`m`, `mp`, `state`: `state_hex`
+    /// the host's final state as printed); the values compared.
+    fn compare(&mut self, v: &str, line: &str, h: f64, state_hex: impl Fn(&Simulator<N, H, NL>) -> String) -> usize {
+        let w: Vec<&str> = line.split_whitespace().collect();
+        assert_eq!(w[1], self.name, "{v}: a line of another run: {line}");
+        match w[0] {
+            "m" => {
+                assert!(self.expected.is_empty(), "{v}: {}: mp lines missing", self.name);
+                let k = w[2].parse().unwrap();
+                self.step_to(k, h, true);
+                let want = self.indicator_line(k);
+                assert_eq!(line, want, "{v}: run {}: the indicators after step {k}", self.name);
+                w.len() - 5
+            }
+            "mp" => {
+                let want = self.expected.pop_front().expect("an mp line the host expects");
+                assert_eq!(line, want, "{v}: run {}: a probe's indicators", self.name);
+                w.len() - 4
+            }
+            "state" => {
+                assert!(self.expected.is_empty(), "{v}: {}: mp lines missing", self.name);
+                self.step_to(self.steps, h, false);
+                assert_eq!(w[2], state_hex(&self.sim), "{v}: run {}: final state differs", self.name);
+                1
+            }
+            _ => 0,
+        }
+    }
+}
 
 struct Variant {
     name: &'static str,
@@ -132,11 +255,37 @@ fn output_bits(o: &Outputs) -> Vec<String> {
 fn compare(v: &Variant, text: &str) -> usize {
     let mut h = None;
     let mut sim: Option<(String, Simulator, u32)> = None;
-    let mut compared = 0;
+    let mut monitored: Option<Monitored<26, 12, 8>> = None;
+    let (mut compared, mut indicators) = (0, 0);
     let mut runs = 0;
     for line in text.lines() {
         let w: Vec<&str> = line.split_whitespace().collect();
+        if let Some(m) = monitored.as_mut() {
+            match w[0] {
+                "start" => {
+                    let bytes: Vec<u8> = (0..w[2].len() / 2).map(|i| bits(&w[2][2 * i..2 * i + 2]) as u8).collect();
+                    m.sim.set_state(State::from_bytes(&bytes).expect("a state"));
+                    continue;
+                }
+                "m" | "mp" | "state" => {
+                    let hex = |s: &Simulator| s.state().to_bytes().iter().map(|b| format!("{b:02x}")).collect();
+                    let n = m.compare(v.name, line, h.expect("h line"), hex);
+                    if w[0] == "state" {
+                        compared += n;
+                    } else {
+                        indicators += n;
+                    }
+                    continue;
+                }
+                _ => {}
+            }
+        }
         match w.first().copied() {
+            Some("mrun") => {
+                let params = |speed| Parameters { initial_speed: speed, ..Parameters::default() };
+                monitored = Some(Monitored::new(&w, |speed| Simulator::new(params(speed)).expect("host simulator")));
+                runs += 1;
+            }
             Some("cpuid") => {
                 let id = bits(w[1]) as u32;
                 assert_eq!(id & 0xff00_fff0, v.cpuid & 0xff00_fff0, "{}: ran on CPUID {id:#x}", v.name);
@@ -194,8 +343,10 @@ fn compare(v: &Variant, text: &str) -> usize {
             _ => {}
         }
     }
-    assert_eq!(runs, 7, "{}: expected 7 runs", v.name);
-    compared
+    assert_eq!(runs, 10, "{}: expected 7 runs and 3 monitored runs", v.name);
+    assert!(indicators > 0, "{}: no indicator lines", v.name);
+    eprintln!("{}: {indicators} indicator values bit-identical with the host", v.name);
+    compared + indicators
 }
 
 #[test]

@@ -31,13 +31,31 @@
 //! main sp <bytes>                          stack in use on entry to main
 //! stack <peak bytes> <available bytes>      peak stack of the printed and timed passes, by painting
 //! size simulator <bytes>                    size_of::<Simulator>()
+//! size monitor <bytes>                      size_of::<Monitor>() (MAX_PROBES probes, RING revolutions)
 //! end ok                                    then exit code 0 (any failure: a line `error ...`
 //!                                           or `panic ...` and a non-zero exit code)
 //! ```
 //!
+//! The monitored runs (after the runs above; `step_monitored`, a monitor
+//! of `WINDOW` revolutions, docs/embedded.md has the lines' contents):
+//!
+//! ```text
+//! mrun <name> <initial rpm bits> <final rpm bits> <steps>
+//!                                           a simulator built at rest (then `start`, as above),
+//!                                           its monitor started at its state, `steps` steps, the
+//!                                           target speed linear in rpm from initial to final
+//! m <name> <k> <rev> <n> <rpm> (<ecc> <att>)… <contact>… <impacts>… <lift>…
+//!                                           after step k, in which revolution `rev` completed
+//! mp <name> <rev> <probe> <alert> <danger> <x: 1X µm, 1X °, ½X µm, direct µm, gap µm> <y: …> <smax µm>
+//!                                           each probe's, after that `m` line
+//! worst <name> <ticks> <k> <ticks> <ticks>  the worst step (k ≥ 2), its k, the worst step in
+//!                                           which no revolution completed, the worst indicators()
+//! ```
+//!
 //! Every run is done three times: once printing each step's outputs, once
 //! timed without printing (so the tick counts hold only the simulator's
-//! work), once measuring the stack of each phase.
+//! work), once measuring the stack of each phase; a monitored run twice,
+//! printed (each step timed on its own for `worst`) and timed.
 #![no_std]
 #![no_main]
 
@@ -50,6 +68,8 @@ use cortex_m::peripheral::{SCB, SYST};
 use cortex_m_rt::{entry, exception, ExceptionFrame};
 use cortex_m_semihosting::debug::{self, EXIT_FAILURE, EXIT_SUCCESS};
 use cortex_m_semihosting::hio;
+use rotorbed_core::layout::MAX_PROBES;
+use rotorbed_core::monitor::{AlarmSettings, Indicators, Monitor};
 use rotorbed_core::params::RPM;
 use rotorbed_core::simulator::BuildError;
 use rotorbed_core::stepper::NewmarkError;
@@ -90,11 +110,26 @@ fn state_bytes(s: &State<{ rotor::N }>) -> [u8; STATE_BYTES] {
     out
 }
 
-/// Internal steps of each run.
+/// Internal steps of each run (unmonitored).
 const STEPS: u32 = 200;
 
+/// The monitor's window, revolutions (even: ½X).
+const WINDOW: usize = 8;
+/// The monitor's ring, revolutions: the window's, no more. Each
+/// revolution kept is one record of 23 f32 a probe (`MAX_PROBES` of them)
+/// and a few more, ~0.5 KB; the ring is most of the monitor's RAM.
+const RING: usize = 8;
+/// The firmware's monitor: room for the core's probes, a ring of `RING`.
+type Mon = Monitor<MAX_PROBES, RING>;
+
+/// Internal steps of a monitored run: 11 revolutions at 3000 rpm, 320
+/// steps each (the window filled after the first whole revolution, then
+/// rolled over at least twice), or at 8000 rpm, 120 steps each.
+const STEPS_3000: u32 = 3520;
+const STEPS_8000: u32 = 1320;
+
 /// What a run steps: built at rest at `initial_rpm` (and continued from
-/// the state `start`, if given), then `STEPS` steps of one internal step
+/// the state `start`, if given), then `steps` steps of one internal step
 /// each, the target speed going linearly from `initial_rpm` to `final_rpm`
 /// (constant when they are equal).
 struct Run {
@@ -102,6 +137,7 @@ struct Run {
     initial_rpm: f64,
     final_rpm: f64,
     start: Option<&'static [u8; STATE_BYTES]>,
+    steps: u32,
 }
 
 /// The settled motion at 3000 rpm (disc 2 rubbing all round) and at
@@ -117,29 +153,45 @@ static SETTLED_8000: [u8; STATE_BYTES] = *include_bytes!(concat!(env!("OUT_DIR")
 /// runs of the same names.
 #[cfg(rotorbed_image)]
 const RUNS: [Run; 3] = [
-    Run { name: "const3000", initial_rpm: 3000.0, final_rpm: 3000.0, start: None },
-    Run { name: "const8000", initial_rpm: 8000.0, final_rpm: 8000.0, start: None },
-    Run { name: "ramp3000", initial_rpm: 3000.0, final_rpm: 3100.0, start: None },
+    Run { name: "const3000", initial_rpm: 3000.0, final_rpm: 3000.0, start: None, steps: STEPS },
+    Run { name: "const8000", initial_rpm: 8000.0, final_rpm: 8000.0, start: None, steps: STEPS },
+    Run { name: "ramp3000", initial_rpm: 3000.0, final_rpm: 3100.0, start: None, steps: STEPS },
+];
+
+/// An image's monitored runs: those of `RUNS`, longer.
+#[cfg(rotorbed_image)]
+const MONITORED: [Run; 3] = [
+    Run { name: "mconst3000", initial_rpm: 3000.0, final_rpm: 3000.0, start: None, steps: STEPS_3000 },
+    Run { name: "mconst8000", initial_rpm: 8000.0, final_rpm: 8000.0, start: None, steps: STEPS_8000 },
+    Run { name: "mramp3000", initial_rpm: 3000.0, final_rpm: 3100.0, start: None, steps: STEPS_3000 },
 ];
 
 #[cfg(not(rotorbed_image))]
 const RUNS: [Run; 7] = [
     // From the static equilibrium: the start-up, into the rub.
-    Run { name: "const3000", initial_rpm: 3000.0, final_rpm: 3000.0, start: None },
-    Run { name: "const4500", initial_rpm: 4500.0, final_rpm: 4500.0, start: None },
-    Run { name: "const8000", initial_rpm: 8000.0, final_rpm: 8000.0, start: None },
-    Run { name: "ramp3000", initial_rpm: 3000.0, final_rpm: 3100.0, start: None },
+    Run { name: "const3000", initial_rpm: 3000.0, final_rpm: 3000.0, start: None, steps: STEPS },
+    Run { name: "const4500", initial_rpm: 4500.0, final_rpm: 4500.0, start: None, steps: STEPS },
+    Run { name: "const8000", initial_rpm: 8000.0, final_rpm: 8000.0, start: None, steps: STEPS },
+    Run { name: "ramp3000", initial_rpm: 3000.0, final_rpm: 3100.0, start: None, steps: STEPS },
     // From the settled motion: what a step costs in steady operation,
     // rubbing, and in a run-up (the speed changes every step).
-    Run { name: "steady8000", initial_rpm: 8000.0, final_rpm: 8000.0, start: Some(&SETTLED_8000) },
-    Run { name: "rubbing3000", initial_rpm: 3000.0, final_rpm: 3000.0, start: Some(&SETTLED_3000) },
-    Run { name: "ramp8000", initial_rpm: 8000.0, final_rpm: 8100.0, start: Some(&SETTLED_8000) },
+    Run { name: "steady8000", initial_rpm: 8000.0, final_rpm: 8000.0, start: Some(&SETTLED_8000), steps: STEPS },
+    Run { name: "rubbing3000", initial_rpm: 3000.0, final_rpm: 3000.0, start: Some(&SETTLED_3000), steps: STEPS },
+    Run { name: "ramp8000", initial_rpm: 8000.0, final_rpm: 8100.0, start: Some(&SETTLED_8000), steps: STEPS },
+];
+
+/// The settled runs, monitored (and longer: the window fills).
+#[cfg(not(rotorbed_image))]
+const MONITORED: [Run; 3] = [
+    Run { name: "msteady8000", initial_rpm: 8000.0, final_rpm: 8000.0, start: Some(&SETTLED_8000), steps: STEPS_8000 },
+    Run { name: "mrubbing3000", initial_rpm: 3000.0, final_rpm: 3000.0, start: Some(&SETTLED_3000), steps: STEPS_3000 },
+    Run { name: "mramp8000", initial_rpm: 8000.0, final_rpm: 8100.0, start: Some(&SETTLED_8000), steps: STEPS_8000 },
 ];
 
 impl Run {
     /// Target speed of step `k` (1-based), rad/s.
     fn speed(&self, k: u32) -> f64 {
-        let rpm = self.initial_rpm + (self.final_rpm - self.initial_rpm) * (k as f64 / STEPS as f64);
+        let rpm = self.initial_rpm + (self.final_rpm - self.initial_rpm) * (k as f64 / self.steps as f64);
         rpm * RPM
     }
 }
@@ -157,11 +209,14 @@ struct Line {
     started: bool,
 }
 
+/// (Its methods out of line: the output is not timed, and inlined at
+/// every call it would take kilobytes of flash.)
 impl Line {
     fn new() -> Self {
         Self { buf: heapless::String::new(), started: false }
     }
 
+    #[inline(never)]
     fn push(&mut self, c: char) {
         if self.buf.push(c).is_err() {
             self.flush();
@@ -175,12 +230,14 @@ impl Line {
         self.buf.clear();
     }
 
+    #[inline(never)]
     fn hex(&mut self, value: u64, digits: u32) {
         for i in (0..digits).rev() {
             self.push(char::from(b"0123456789abcdef"[((value >> (4 * i)) & 0xf) as usize]));
         }
     }
 
+    #[inline(never)]
     fn word(&mut self, s: &str) -> &mut Self {
         if self.started {
             self.push(' ');
@@ -191,17 +248,20 @@ impl Line {
         self
     }
 
+    #[inline(never)]
     fn bits(&mut self, v: f64) -> &mut Self {
         self.push(' ');
         self.hex(v.to_bits(), 16);
         self
     }
 
+    #[inline(never)]
     fn num(&mut self, v: u64) -> &mut Self {
         let _ = write!(self, " {v}");
         self
     }
 
+    #[inline(never)]
     fn send(&mut self) {
         self.push('\n');
         self.flush();
@@ -423,12 +483,12 @@ fn step(sim: &mut Sim, run: &Run, k: u32, h: f64) {
 #[inline(never)]
 fn printed_pass(sim: &mut Sim, run: &Run, h: f64, line: &mut Line) -> [u8; STATE_BYTES] {
     build(sim, run);
-    line.word("run").word(run.name).bits(run.initial_rpm * RPM).num(STEPS as u64).send();
+    line.word("run").word(run.name).bits(run.initial_rpm * RPM).num(run.steps as u64).send();
     if let Some(bytes) = run.start {
         hex_line(line, "start", run.name, bytes);
     }
     outputs_line(line, run.name, 0, run.initial_rpm * RPM, sim);
-    for k in 1..=STEPS {
+    for k in 1..=run.steps {
         step(sim, run, k, h);
         outputs_line(line, run.name, k, run.speed(k), sim);
     }
@@ -446,7 +506,7 @@ fn timed_pass(sim: &mut Sim, run: &Run, h: f64, printed: &[u8; STATE_BYTES], lin
     let t1 = ticks();
     step(sim, run, 1, h);
     let t2 = ticks();
-    for k in 2..=STEPS {
+    for k in 2..=run.steps {
         step(sim, run, k, h);
     }
     let t3 = ticks();
@@ -468,11 +528,134 @@ fn stack_pass(sim: &mut Sim, run: &Run, h: f64, line: &mut Line) {
     step(sim, run, 1, h);
     let s_first = stack_use().0;
     repaint();
-    for k in 2..=STEPS {
+    for k in 2..=run.steps {
         step(sim, run, k, h);
     }
     let s_rest = stack_use().0;
     line.word("stackphase").word(run.name).num(s_new as u64).num(s_first as u64).num(s_rest as u64).send();
+}
+
+// ---------------------------------------------------------------- monitor
+
+fn step_monitored(sim: &mut Sim, run: &Run, k: u32, h: f64, monitor: &mut Mon) {
+    if let Err(e) = sim.step_monitored(h, run.speed(k), monitor) {
+        let (what, bits) = step_error(&e);
+        fail(format_args!("{} step {}: {what} {bits:#018x}", run.name, k));
+    }
+}
+
+/// The simulator of `run` and `monitor` started at its state, in place.
+fn build_monitored(sim: &mut Sim, run: &Run, monitor: &mut Mon) {
+    build(sim, run);
+    if let Err(e) = sim.start_monitor(monitor) {
+        fail(format_args!("{} Simulator::start_monitor: {e}", run.name));
+    }
+}
+
+/// The once-a-revolution lines `m` and `mp` (module docs) of the
+/// indicators `ind`, after step `k`: lengths in µm, angles in degrees,
+/// speed in rpm, fractions of the window's time, as f64 bits.
+fn indicator_lines(line: &mut Line, name: &str, k: u32, monitor: &Mon, ind: &Indicators<MAX_PROBES>) {
+    const UM: f64 = 1e6;
+    const DEG: f64 = 180.0 / core::f64::consts::PI;
+    let rev = monitor.revolutions() as u64;
+    line.word("m").word(name).num(k as u64).num(rev).num(ind.revolutions as u64).bits(ind.speed / RPM);
+    for j in &ind.journals {
+        line.bits(j.eccentricity).bits(j.attitude * DEG);
+    }
+    for &c in &ind.contact {
+        line.bits(c);
+    }
+    for &n in &ind.impacts {
+        line.num(n as u64);
+    }
+    for &l in &ind.lift {
+        line.bits(l);
+    }
+    line.send();
+    for (i, (p, a)) in ind.probes.iter().zip(&monitor.alarms().probes).enumerate() {
+        line.word("mp").word(name).num(rev).num(i as u64).num(a.alert() as u64).num(a.danger() as u64);
+        for axis in &p.axes {
+            let (once, half) = (axis.orders[1], axis.orders[0]);
+            line.bits(once.amplitude * UM).bits(once.phase * DEG).bits(half.amplitude * UM);
+            line.bits(axis.direct * UM).bits(axis.gap * UM);
+        }
+        line.bits(p.smax * UM).send();
+    }
+}
+
+/// Steps monitored `run`, printing the indicators once a revolution and
+/// timing each step on its own (the `worst` line); the final state.
+#[inline(never)]
+fn monitored_printed_pass(sim: &mut Sim, run: &Run, h: f64, monitor: &mut Mon, line: &mut Line) -> [u8; STATE_BYTES] {
+    build_monitored(sim, run, monitor);
+    line.word("mrun").word(run.name).bits(run.initial_rpm).bits(run.final_rpm).num(run.steps as u64).send();
+    if let Some(bytes) = run.start {
+        hex_line(line, "start", run.name, bytes);
+    }
+    let mut revolutions = monitor.revolutions();
+    // (ticks of the worst step and its k, of the worst without a revolution, of the worst indicators())
+    let (mut worst, mut worst_k, mut worst_plain, mut worst_indicators) = (0, 0, 0, 0);
+    for k in 1..=run.steps {
+        let t0 = ticks();
+        step_monitored(sim, run, k, h, monitor);
+        let t1 = ticks() - t0;
+        let completed = monitor.revolutions() != revolutions;
+        // (the first step builds the step operator: not counted)
+        if k > 1 && t1 > worst {
+            (worst, worst_k) = (t1, k);
+        }
+        if k > 1 && !completed {
+            worst_plain = worst_plain.max(t1);
+        }
+        if completed {
+            revolutions = monitor.revolutions();
+            let t2 = ticks();
+            let ind = monitor.indicators();
+            worst_indicators = worst_indicators.max(ticks() - t2);
+            indicator_lines(line, run.name, k, monitor, &ind);
+        }
+    }
+    let state = state_bytes(&sim.state());
+    hex_line(line, "state", run.name, &state);
+    line.word("worst").word(run.name).num(worst).num(worst_k as u64).num(worst_plain).num(worst_indicators).send();
+    state
+}
+
+/// Steps monitored `run` again, printing nothing, and times it as
+/// [`timed_pass`] does.
+#[inline(never)]
+fn monitored_timed_pass(
+    sim: &mut Sim,
+    run: &Run,
+    h: f64,
+    printed: &[u8; STATE_BYTES],
+    monitor: &mut Mon,
+    line: &mut Line,
+) {
+    let t0 = ticks();
+    build_monitored(sim, run, monitor);
+    let t1 = ticks();
+    step_monitored(sim, run, 1, h, monitor);
+    let t2 = ticks();
+    for k in 2..=run.steps {
+        step_monitored(sim, run, k, h, monitor);
+    }
+    let t3 = ticks();
+    if !state_is(sim, printed) {
+        fail(format_args!("{}: the timed pass ended in another state than the printed one", run.name));
+    }
+    line.word("ticks").word(run.name).num(t1 - t0).num(t2 - t1).num(t3 - t2).send();
+}
+
+/// The monitor of the program, built in place into `slot` once (started
+/// again in place for every monitored run).
+#[inline(never)]
+fn new_monitor<'m>(sim: &Sim, slot: &'m mut Option<Mon>) -> &'m mut Mon {
+    match sim.monitor_in(slot, WINDOW, AlarmSettings::iso(&sim.channels())) {
+        Ok(m) => m,
+        Err(e) => fail(format_args!("Simulator::monitor_in: {e}")),
+    }
 }
 
 #[entry]
@@ -508,10 +691,17 @@ fn main() -> ! {
         let printed = printed_pass(sim, run, h, &mut line);
         timed_pass(sim, run, h, &printed, &mut line);
     }
+    let mut monitor_slot = None;
+    let monitor = new_monitor(sim, &mut monitor_slot);
+    for run in MONITORED.iter() {
+        let printed = monitored_printed_pass(sim, run, h, monitor, &mut line);
+        monitored_timed_pass(sim, run, h, &printed, monitor, &mut line);
+    }
     // The start-up paint is intact up to here: the peak of the whole program.
     let (used, available) = stack_use();
     line.word("stack").num(used as u64).num(available as u64).send();
     line.word("size simulator").num(core::mem::size_of::<Sim>() as u64).send();
+    line.word("size monitor").num(core::mem::size_of::<Mon>() as u64).send();
     if used >= available {
         fail(format_args!("stack overflow: the paint is gone down to the end of .bss ({available} bytes of stack)"));
     }

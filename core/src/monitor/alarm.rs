@@ -23,7 +23,7 @@
 //! than its clearance, so at low speed the standard's levels would never
 //! be reached.
 
-use super::indicators::Indicators;
+use super::Channels;
 
 /// Alert and danger levels, m (0: off).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -91,6 +91,14 @@ impl Default for AlarmSettings {
 }
 
 impl AlarmSettings {
+    /// The direct levels of ISO 7919-3 ([`DirectLevels::Iso`]) capped by
+    /// the smallest diametral clearance of `channels`' film journals (none:
+    /// uncapped), the 1X levels off, the default delay and dead band.
+    pub fn iso(channels: &Channels) -> Self {
+        let radial = channels.clearances.iter().copied().fold(f64::INFINITY, f64::min);
+        Self { direct: DirectLevels::Iso { diametral_clearance: 2.0 * radial }, ..Self::default() }
+    }
+
     /// Refuses levels that are negative or not finite, a danger below its
     /// alert, a delay of 0 and a dead band outside `[0, 1)`.
     pub fn validate(&self) -> Result<(), &'static str> {
@@ -188,12 +196,11 @@ impl<const C: usize> Default for Alarms<C> {
 }
 
 impl<const C: usize> Alarms<C> {
-    /// One revolution's update from the window's indicators.
-    pub(super) fn update(&mut self, s: &AlarmSettings, ind: &Indicators<C>, probes: usize) {
-        let direct = s.direct.at(ind.speed);
-        for (relays, p) in self.probes[..probes].iter_mut().zip(&ind.probes) {
-            let d = p.axes[0].direct.max(p.axes[1].direct);
-            let once = p.axes[0].once().amplitude.max(p.axes[1].once().amplitude);
+    /// One revolution's update at the window's mean `speed` (rad/s) from
+    /// each probe's `(direct, 1X)` (module docs).
+    pub(super) fn update(&mut self, s: &AlarmSettings, speed: f64, values: impl Iterator<Item = (f64, f64)>) {
+        let direct = s.direct.at(speed);
+        for (relays, (d, once)) in self.probes.iter_mut().zip(values) {
             relays.alert[0].update(d, direct.alert, s);
             relays.alert[1].update(once, s.once.alert, s);
             relays.danger[0].update(d, direct.danger, s);

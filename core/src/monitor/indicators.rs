@@ -41,7 +41,8 @@
 
 use heapless::Vec;
 
-use super::{wrap, Monitor, ProbeSums, TAU};
+use super::sums::Terms;
+use super::{Monitor, ProbeSums, TAU};
 use crate::layout::{MAX_BEARINGS, MAX_PEDESTALS, MAX_RUBS};
 
 /// An order's vector: amplitude (m, zero to peak) and phase lag (rad,
@@ -115,23 +116,47 @@ pub struct Indicators<const C: usize> {
     pub lift: Vec<f64, MAX_PEDESTALS>,
 }
 
+/// Order `k`'s (index into [`super::ORDERS`]) `(A cos φ, A sin φ)` from
+/// one signal's sums `t` over `n` revolutions.
+fn components(t: &Terms<f64>, k: usize, n: f64) -> (f64, f64) {
+    (t[1 + 2 * k] / (core::f64::consts::PI * n), t[2 + 2 * k] / (core::f64::consts::PI * n))
+}
+
+/// The window's mean speed, rad/s, over `n` revolutions of `duration` s.
+pub(super) fn mean_speed(duration: f64, n: f64) -> f64 {
+    if duration > 0.0 {
+        TAU * n / duration
+    } else {
+        0.0
+    }
+}
+
+/// What the alarms compare of a probe (module `alarm`): the larger of its
+/// x and y direct, and of their 1X amplitudes, as [`Indicators`] has them.
+pub(super) fn alarm_values(p: &ProbeSums<f64>, n: f64) -> (f64, f64) {
+    let once = |a: usize| {
+        let (c, s) = components(&p.terms[a], 1, n);
+        libm::hypot(c, s)
+    };
+    ((p.max[0] - p.min[0]).max(p.max[1] - p.min[1]), once(0).max(once(1)))
+}
+
 /// A probe's indicators from its window sums over `n` revolutions.
 fn probe(p: &ProbeSums<f64>, n: f64) -> ProbeIndicators {
     let axis = |a: usize| {
         let t = &p.terms[a];
         let orders = core::array::from_fn(|k| {
-            let (c, s) = (t[1 + 2 * k] / (core::f64::consts::PI * n), t[2 + 2 * k] / (core::f64::consts::PI * n));
-            Vector { amplitude: libm::hypot(c, s), phase: wrap(libm::atan2(s, c), TAU) }
+            let (c, s) = components(t, k, n);
+            // (atan2 is in [−π, π]: one turn added wraps it, as `wrap` would)
+            let phase = libm::atan2(s, c);
+            let phase = if phase < 0.0 { phase + TAU } else { phase };
+            Vector { amplitude: libm::hypot(c, s), phase: if phase >= TAU { 0.0 } else { phase } }
         });
         Axis { gap: t[0] / (TAU * n), direct: p.max[a] - p.min[a], orders }
     };
     let axes = [axis(0), axis(1)];
     // 1X: a = A cos φ, b = A sin φ of x and y.
-    let ab = |a: &Axis| {
-        let v = a.once();
-        (v.amplitude * libm::cos(v.phase), v.amplitude * libm::sin(v.phase))
-    };
-    let ((ax, bx), (ay, by)) = (ab(&axes[0]), ab(&axes[1]));
+    let ((ax, bx), (ay, by)) = (components(&p.terms[0], 1, n), components(&p.terms[1], 1, n));
     ProbeIndicators {
         axes,
         smax: p.smax,
@@ -153,7 +178,7 @@ pub(super) fn from_sums<const C: usize, const R: usize>(m: &Monitor<C, R>, n: us
         return out;
     }
     let (t, nf) = (&m.totals, n as f64);
-    out.speed = if t.duration > 0.0 { TAU * nf / t.duration } else { 0.0 };
+    out.speed = mean_speed(t.duration, nf);
     out.probes.extend(t.probes[..m.channels.probes].iter().map(|p| probe(p, nf)));
     for (j, c) in m.channels.clearances.iter().enumerate() {
         let e = [t.journals[j][0] / (TAU * nf), t.journals[j][1] / (TAU * nf)];

@@ -263,6 +263,20 @@ impl<const C: usize, const R: usize> Monitor<C, R> {
     /// the alarms `settings`; the rotor angle is `angle` (rad) when the
     /// first sample is taken.
     pub fn new(channels: Channels, window: usize, settings: AlarmSettings, angle: f64) -> Result<Self, MonitorError> {
+        let mut slot = None;
+        Self::new_in(&mut slot, channels, window, settings, angle)?;
+        Ok(slot.expect("new_in fills its slot"))
+    }
+
+    /// [`Monitor::new`] in place, into `slot` (left as it was on error):
+    /// nothing the size of a monitor passes through the stack.
+    pub fn new_in(
+        slot: &mut Option<Self>,
+        channels: Channels,
+        window: usize,
+        settings: AlarmSettings,
+        angle: f64,
+    ) -> Result<&mut Self, MonitorError> {
         if window < 2 || !window.is_multiple_of(2) || window > R {
             return Err(MonitorError::Window { revolutions: window, capacity: R });
         }
@@ -279,16 +293,23 @@ impl<const C: usize, const R: usize> Monitor<C, R> {
             return Err(MonitorError::Clearance);
         }
         settings.validate().map_err(MonitorError::Alarm)?;
-        let angle = wrap(angle, TAU);
-        Ok(Self {
+        let monitor = Self::shell_in(slot, channels, window, settings);
+        monitor.restart(angle);
+        Ok(monitor)
+    }
+
+    /// An empty monitor put into `slot`, in a frame of its own (any
+    /// temporary it takes is gone when the monitor starts).
+    #[inline(never)]
+    fn shell_in(slot: &mut Option<Self>, channels: Channels, window: usize, settings: AlarmSettings) -> &mut Self {
+        slot.insert(Self {
             channels,
             window,
             settings,
-            angle,
+            angle: 0.0,
             last: None,
             present: Record::EMPTY,
-            // (a start at the keyphasor begins a whole revolution)
-            whole: angle == 0.0,
+            whole: false,
             ring: Deque::new(),
             totals: Record::EMPTY,
             reference: [[0.0; 2]; C],
@@ -319,10 +340,20 @@ impl<const C: usize, const R: usize> Monitor<C, R> {
     }
 
     /// Starts again: the window empties, the alarms clear, and the next
-    /// sample is the first, at rotor angle `angle` (rad).
+    /// sample is the first, at rotor angle `angle` (rad). In place (no
+    /// monitor-sized value is built: a microcontroller's stack holds one).
     pub fn restart(&mut self, angle: f64) {
-        let (channels, settings) = (core::mem::take(&mut self.channels), self.settings);
-        *self = Self::new(channels, self.window, settings, angle).expect("a monitor's own settings are valid");
+        let angle = wrap(angle, TAU);
+        self.angle = angle;
+        self.last = None;
+        self.present = Record::EMPTY;
+        // (a start at the keyphasor begins a whole revolution)
+        self.whole = angle == 0.0;
+        self.ring.clear();
+        self.totals = Record::EMPTY;
+        self.reference = [[0.0; 2]; C];
+        self.completed = 0;
+        self.alarms = Alarms::default();
     }
 
     /// Takes one sample (module docs).
@@ -449,8 +480,10 @@ impl<const C: usize, const R: usize> Monitor<C, R> {
                 self.reference[i] = [t[0][0] / (TAU * n), t[1][0] / (TAU * n)];
             }
             if self.ring.len() == self.window {
-                let ind = self.indicators();
-                self.alarms.update(&self.settings, &ind, self.channels.probes);
+                // (the alarms' values only: the indicators are not needed)
+                let speed = indicators::mean_speed(self.totals.duration, n);
+                let values = self.totals.probes[..self.channels.probes].iter().map(|p| indicators::alarm_values(p, n));
+                self.alarms.update(&self.settings, speed, values);
             }
         }
         self.present = Record::EMPTY;

@@ -370,7 +370,9 @@ fn drive<const N: usize, const H: usize, const NL: usize>(
     last_stats: &mut StepStats,
     interval: f64,
     speed: f64,
-    observe: &mut impl FnMut(&Model<H>, &State<N>, f64, f64),
+    // (dyn: one copy of the step's code for `step` and `step_monitored`,
+    // which a firmware's flash has room for)
+    observe: &mut dyn FnMut(&Model<H>, &State<N>, f64, f64),
 ) -> Result<(), StepError> {
     if !(interval.is_finite() && interval > 0.0) {
         return Err(StepError::InvalidInterval(interval));

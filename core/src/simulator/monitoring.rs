@@ -37,9 +37,35 @@ impl<const N: usize, const H: usize, const NL: usize> Simulator<N, H, NL> {
         window: usize,
         settings: AlarmSettings,
     ) -> Result<Monitor<C, R>, MonitorError> {
-        let mut monitor = Monitor::new(self.channels(), window, settings, self.state.rotor_angle)?;
-        sample(&self.model, &self.state, 0.0, 0.0, &mut monitor)?;
+        let mut slot = None;
+        self.monitor_in(&mut slot, window, settings)?;
+        Ok(slot.expect("monitor_in fills its slot"))
+    }
+
+    /// [`Simulator::monitor`] in place, into `slot` ([`Monitor::new_in`]).
+    pub fn monitor_in<'m, const C: usize, const R: usize>(
+        &self,
+        slot: &'m mut Option<Monitor<C, R>>,
+        window: usize,
+        settings: AlarmSettings,
+    ) -> Result<&'m mut Monitor<C, R>, MonitorError> {
+        let monitor = Monitor::new_in(slot, self.channels(), window, settings, self.state.rotor_angle)?;
+        sample(&self.model, &self.state, 0.0, 0.0, monitor)?;
         Ok(monitor)
+    }
+
+    /// Starts `monitor` (this rotor's) again from the present state, in
+    /// place: what [`Simulator::monitor`] would build with its window and
+    /// settings, without a monitor-sized value on the stack.
+    pub fn start_monitor<const C: usize, const R: usize>(
+        &self,
+        monitor: &mut Monitor<C, R>,
+    ) -> Result<(), MonitorError> {
+        if *monitor.channels() != self.channels() {
+            return Err(MonitorError::Sample);
+        }
+        monitor.restart(self.state.rotor_angle);
+        sample(&self.model, &self.state, 0.0, 0.0, monitor)
     }
 
     /// [`Simulator::step`], the monitor sampling every internal step. On
@@ -61,8 +87,8 @@ impl<const N: usize, const H: usize, const NL: usize> Simulator<N, H, NL> {
             let _ = sample(m, s, h, turned, monitor);
         });
         if result.is_err() {
-            monitor.restart(self.state.rotor_angle);
-            let _ = sample(&self.model, &self.state, 0.0, 0.0, monitor);
+            // (the channels match, checked above)
+            let _ = self.start_monitor(monitor);
         }
         result
     }
