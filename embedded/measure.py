@@ -170,7 +170,7 @@ def measure(say, image=None, m7_opt=None):
         result["simulator_bytes"] = sizes["simulator"]
         result["monitor"]["monitor_bytes"] = sizes["monitor"]
         say(f"  peak stack (printed + timed passes): {stack} B of {get['stack'][2]} B;"
-            f" size_of::<Simulator>() = {get['size'][2]} B; stack on entry to main {get['main'][2]} B")
+            f" size_of::<Simulator>() = {sizes['simulator']} B, size_of::<Monitor>() = {sizes['monitor']} B; stack on entry to main {get['main'][2]} B")
         say(f"  RAM: static {static_ram} B + peak stack {stack} B = {static_ram + stack} B"
             f" ({(static_ram + stack) / 1024:.1f} KiB) of {ram_budget} B")
         steps, per_run, monitored = {}, {}, {}
