@@ -105,6 +105,8 @@ fn paper(out: &std::path::Path) -> String {
      pub const H: usize = N_PAIRS;\n\
      pub const N: usize = N_DOF;\n\
      pub const NL: usize = N_NONLINEAR;\n\
+     /// The rotor's probes (the monitor's capacity).\n\
+     pub const PROBES: usize = rotorbed_core::layout::MAX_PROBES;\n\
      /// The simulator of the rotor.\n\
      pub type Sim = Simulator<N, H, NL>;\n\
      /// The rotor's run parameters (all but the initial speed).\n\
@@ -164,6 +166,12 @@ fn generated(image: &Image, shaft: &[f64], discs: [usize; 4], path: &std::path::
          pub const H: usize = {h};\npub const N: usize = {};\npub const NL: usize = {};",
         2 * (h + q),
         2 * (p + q)
+    );
+    let _ = writeln!(
+        w,
+        "/// The rotor's probes (the monitor's capacity: no room kept for probes it has not).\n\
+         pub const PROBES: usize = {};",
+        image.layout.probes.len().max(1)
     );
     let _ = writeln!(w, "/// The simulator of the rotor.\npub type Sim = Simulator<N, H, NL>;");
     // The shaft: M_h, K_h, G_h column-major (nalgebra's ArrayStorage holds

@@ -193,9 +193,10 @@ fn have_target() -> bool {
         .unwrap_or(false)
 }
 
-/// Builds the firmware of `v` (its profile) for the model image `image`
-/// (`None`: the paper rotor); its ELF.
-fn build(v: &Variant, image: Option<&Path>) -> PathBuf {
+/// Builds the firmware of `v` (its profile; `opt_level` instead of the
+/// profile's, if given) for the model image `image` (`None`: the paper
+/// rotor); its ELF.
+fn build(v: &Variant, image: Option<&Path>, opt_level: Option<&str>) -> PathBuf {
     let dir = embedded_dir();
     let mut cmd = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
     match image {
@@ -204,6 +205,9 @@ fn build(v: &Variant, image: Option<&Path>) -> PathBuf {
     };
     // From embedded/ so that its .cargo/config.toml (target, link script) applies.
     cmd.current_dir(&dir).args(["build", "--profile", v.profile, "--target-dir", v.target_dir]);
+    if let Some(level) = opt_level {
+        cmd.args(["--config", &format!("profile.{}.opt-level={level}", v.profile)]);
+    }
     if !v.rustflags.is_empty() {
         let flags: Vec<String> = v.rustflags.iter().map(|f| format!("{f:?}")).collect();
         cmd.args(["--config", &format!("target.thumbv7em-none-eabihf.rustflags=[{}]", flags.join(","))]);
@@ -360,7 +364,7 @@ fn firmware_on_qemu_matches_host_bit_for_bit() {
         return;
     }
     for v in &VARIANTS {
-        let elf = build(v, None);
+        let elf = build(v, None, None);
         let text = run_qemu(v, &elf);
         let n = compare(v, &text);
         for line in
@@ -433,11 +437,35 @@ fn firmware_of_a_model_image_matches_host_bit_for_bit() {
     decoded.shaft_into(&mut shaft).expect("the shaft");
     let shaft: &'static RotorModel<{ OVERHUNG.1 }> = Box::leak(shaft);
     for v in &VARIANTS {
-        let text = run_qemu(v, &build(v, Some(&path)));
+        // (The M7's at opt-level "s", as measure.py's --m7-opt-level s: with
+        // the monitor, its opt-level 2 outgrows the 128 KiB of flash.)
+        let opt_level = (v.profile == "m7").then_some("\"s\"");
+        let text = run_qemu(v, &build(v, Some(&path), opt_level));
         let (mut sim, mut runs, mut compared, mut h) = (None::<(String, OverhungSimulator, u32)>, 0, 0, 0.0);
+        let mut monitored: Option<Monitored<{ OVERHUNG.0 }, { OVERHUNG.1 }, { OVERHUNG.2 }>> = None;
+        let mut indicators = 0;
         for line in text.lines() {
             let w: Vec<&str> = line.split_whitespace().collect();
+            if let Some(m) = monitored.as_mut() {
+                if matches!(w[0], "m" | "mp" | "state") {
+                    let n = m.compare(v.name, line, h, state_hex);
+                    if w[0] == "state" {
+                        compared += n;
+                    } else {
+                        indicators += n;
+                    }
+                    continue;
+                }
+            }
             match w.first().copied() {
+                Some("mrun") => {
+                    let build = |speed| {
+                        let params = Parameters { initial_speed: speed, ..decoded.parameters };
+                        Simulator::with_layout(params, shaft, decoded.layout.clone()).expect("host simulator")
+                    };
+                    monitored = Some(Monitored::new(&w, build));
+                    runs += 1;
+                }
                 Some("rotor") => assert_eq!(w[1..], ["overhung", "9", "18", "6"], "{}: {line}", v.name),
                 Some("h") => h = f64::from_bits(bits(w[1])),
                 Some("run") => {
@@ -467,7 +495,11 @@ fn firmware_of_a_model_image_matches_host_bit_for_bit() {
                 _ => {}
             }
         }
-        assert_eq!(runs, 3, "{}: expected 3 runs", v.name);
-        eprintln!("{}: overhung rotor, {compared} values bit-identical with the host", v.name);
+        assert_eq!(runs, 6, "{}: expected 3 runs and 3 monitored runs", v.name);
+        assert!(indicators > 0, "{}: no indicator lines", v.name);
+        eprintln!(
+            "{}: overhung rotor, {compared} values and {indicators} indicators bit-identical with the host",
+            v.name
+        );
     }
 }

@@ -366,3 +366,43 @@ fn a_saved_monitor_continues_bit_for_bit() {
     assert!(mb.read_bytes(&nan).is_err(), "a NaN");
     assert_eq!(mb.indicators(), before, "a refused form leaves the monitor as it was");
 }
+
+/// The indicators piece by piece (a telemetry's: the window's, then each
+/// probe's one by one) are those of `indicators()`, to the bit; none
+/// before the first whole revolution or for a probe that is not there.
+#[test]
+fn the_indicators_piece_by_piece_are_the_indicators() {
+    let f = |t: f64| Signals {
+        probes: vec![
+            [2e-6 + 7e-6 * (t - 0.3).cos() + 1e-6 * (0.5 * t).sin(), -4e-6 + 5e-6 * (t + 1.1).sin()],
+            [1e-6 * (2.0 * t).cos(), 3e-6 * (3.0 * t - 0.2).cos() + 0.5e-6],
+        ],
+        journal: [0.3 * CLEARANCE * t.cos(), -0.4 * CLEARANCE],
+        contact: t.cos() > 0.8,
+        lifted: t.sin() > 0.5,
+    };
+    let m = run(&f, 3000.0 * TAU / 60.0, 62.5e-6, 0.4, 0.5, 4);
+    assert!(m.probe(0).is_none(), "no whole revolution yet");
+    for revolutions in [3.2, 11.7] {
+        let m = run(&f, 3000.0 * TAU / 60.0, 62.5e-6, 0.4, revolutions, 4);
+        let (all, window) = (m.indicators(), m.window_indicators());
+        assert_eq!(
+            (window.revolutions, window.speed.to_bits(), &window.journals[..], &window.contact[..]),
+            (all.revolutions, all.speed.to_bits(), &all.journals[..], &all.contact[..])
+        );
+        assert_eq!((&window.impacts[..], &window.lift[..]), (&all.impacts[..], &all.lift[..]));
+        assert!(window.probes.is_empty());
+        for (i, want) in all.probes.iter().enumerate() {
+            let p = m.probe(i).expect("a probe's window");
+            assert_eq!(p.indicators(), *want, "probe {i}");
+            for axis in 0..2 {
+                for k in 0..4 {
+                    assert_eq!(p.amplitude(axis, k).to_bits(), want.axes[axis].orders[k].amplitude.to_bits());
+                }
+                assert_eq!(p.direct(axis).to_bits(), want.axes[axis].direct.to_bits());
+                assert_eq!(p.gap(axis).to_bits(), want.axes[axis].gap.to_bits());
+            }
+        }
+        assert!(m.probe(all.probes.len()).is_none());
+    }
+}

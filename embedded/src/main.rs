@@ -31,7 +31,7 @@
 //! main sp <bytes>                          stack in use on entry to main
 //! stack <peak bytes> <available bytes>      peak stack of the printed and timed passes, by painting
 //! size simulator <bytes>                    size_of::<Simulator>()
-//! size monitor <bytes>                      size_of::<Monitor>() (MAX_PROBES probes, RING revolutions)
+//! size monitor <bytes>                      size_of::<Monitor>() (rotor::PROBES probes, RING revolutions)
 //! end ok                                    then exit code 0 (any failure: a line `error ...`
 //!                                           or `panic ...` and a non-zero exit code)
 //! ```
@@ -45,11 +45,13 @@
 //!                                           its monitor started at its state, `steps` steps, the
 //!                                           target speed linear in rpm from initial to final
 //! m <name> <k> <rev> <n> <rpm> (<ecc> <att>)… <contact>… <impacts>… <lift>…
-//!                                           after step k, in which revolution `rev` completed
+//!                                           revolution `rev` completed in step k (printed in
+//!                                           the tick after it)
 //! mp <name> <rev> <probe> <alert> <danger> <x: 1X µm, 1X °, ½X µm, direct µm, gap µm> <y: …> <smax µm>
-//!                                           each probe's, after that `m` line
-//! worst <name> <ticks> <k> <ticks> <ticks>  the worst step (k ≥ 2), its k, the worst step in
-//!                                           which no revolution completed, the worst indicators()
+//!                                           each probe's, after that `m` line (one a tick)
+//! worst <name> <ticks> <k> <ticks> <ticks>  the worst tick (k ≥ 2: its step and telemetry), its
+//!                                           k, the worst tick in which no revolution completed,
+//!                                           the worst telemetry piece alone
 //! ```
 //!
 //! Every run is done three times: once printing each step's outputs, once
@@ -68,7 +70,6 @@ use cortex_m::peripheral::{SCB, SYST};
 use cortex_m_rt::{entry, exception, ExceptionFrame};
 use cortex_m_semihosting::debug::{self, EXIT_FAILURE, EXIT_SUCCESS};
 use cortex_m_semihosting::hio;
-use rotorbed_core::layout::MAX_PROBES;
 use rotorbed_core::monitor::{AlarmSettings, Indicators, Monitor};
 use rotorbed_core::params::RPM;
 use rotorbed_core::simulator::BuildError;
@@ -116,11 +117,13 @@ const STEPS: u32 = 200;
 /// The monitor's window, revolutions (even: ½X).
 const WINDOW: usize = 8;
 /// The monitor's ring, revolutions: the window's, no more. Each
-/// revolution kept is one record of 23 f32 a probe (`MAX_PROBES` of them)
-/// and a few more, ~0.5 KB; the ring is most of the monitor's RAM.
+/// revolution kept is one record of 23 f32 a probe (`rotor::PROBES` of
+/// them) and a few more, ~0.5 KB for five probes; the ring is most of the
+/// monitor's RAM.
 const RING: usize = 8;
-/// The firmware's monitor: room for the core's probes, a ring of `RING`.
-type Mon = Monitor<MAX_PROBES, RING>;
+/// The firmware's monitor: room for the rotor's probes (an image's own
+/// count, not the core's capacity), a ring of `RING`.
+type Mon = Monitor<{ rotor::PROBES }, RING>;
 
 /// Internal steps of a monitored run: 11 revolutions at 3000 rpm, 320
 /// steps each (the window filled after the first whole revolution, then
@@ -552,40 +555,89 @@ fn build_monitored(sim: &mut Sim, run: &Run, monitor: &mut Mon) {
     }
 }
 
-/// The once-a-revolution lines `m` and `mp` (module docs) of the
-/// indicators `ind`, after step `k`: lengths in µm, angles in degrees,
-/// speed in rpm, fractions of the window's time, as f64 bits.
-fn indicator_lines(line: &mut Line, name: &str, k: u32, monitor: &Mon, ind: &Indicators<MAX_PROBES>) {
-    const UM: f64 = 1e6;
-    const DEG: f64 = 180.0 / core::f64::consts::PI;
-    let rev = monitor.revolutions() as u64;
-    line.word("m").word(name).num(k as u64).num(rev).num(ind.revolutions as u64).bits(ind.speed / RPM);
-    for j in &ind.journals {
-        line.bits(j.eccentricity).bits(j.attitude * DEG);
+/// The telemetry of a revolution, spread over the ticks after it: the
+/// `m` line's values in the first, then one probe's `mp` values a tick
+/// (what is printed only: `Monitor::window_indicators`, `Monitor::probe`).
+struct Telemetry {
+    /// The step in which the revolution completed, the revolution.
+    k: u32,
+    rev: u32,
+    /// The next piece: 0 the `m` line, 1 + i probe i's `mp` line.
+    next: usize,
+}
+
+/// One piece's values, computed in the tick (timed), printed after it.
+enum Piece {
+    Window(Indicators<0>),
+    /// Probe i: its alert and danger relays, x's and y's 1X amplitude and
+    /// phase, ½X amplitude, direct, gap, then Smax (SI units).
+    Probe(usize, [bool; 2], [f64; 11]),
+}
+
+impl Telemetry {
+    /// The next piece's values; none when all are done.
+    fn compute(&mut self, monitor: &Mon) -> Option<Piece> {
+        let piece = match self.next {
+            0 => Piece::Window(monitor.window_indicators()),
+            n => {
+                let i = n - 1;
+                let p = monitor.probe(i)?;
+                let a = &monitor.alarms().probes[i];
+                let mut v = [0.0; 11];
+                for axis in 0..2 {
+                    let once = p.vector(axis, 1);
+                    let w = &mut v[5 * axis..5 * axis + 5];
+                    w.copy_from_slice(&[once.amplitude, once.phase, p.amplitude(axis, 0), p.direct(axis), p.gap(axis)]);
+                }
+                v[10] = p.smax();
+                Piece::Probe(i, [a.alert(), a.danger()], v)
+            }
+        };
+        self.next += 1;
+        Some(piece)
     }
-    for &c in &ind.contact {
-        line.bits(c);
-    }
-    for &n in &ind.impacts {
-        line.num(n as u64);
-    }
-    for &l in &ind.lift {
-        line.bits(l);
-    }
-    line.send();
-    for (i, (p, a)) in ind.probes.iter().zip(&monitor.alarms().probes).enumerate() {
-        line.word("mp").word(name).num(rev).num(i as u64).num(a.alert() as u64).num(a.danger() as u64);
-        for axis in &p.axes {
-            let (once, half) = (axis.orders[1], axis.orders[0]);
-            line.bits(once.amplitude * UM).bits(once.phase * DEG).bits(half.amplitude * UM);
-            line.bits(axis.direct * UM).bits(axis.gap * UM);
+
+    /// Prints `piece` (module docs): lengths in µm, angles in degrees,
+    /// speed in rpm, fractions of the window's time, as f64 bits.
+    #[inline(never)]
+    fn print(&self, piece: &Piece, name: &str, line: &mut Line) {
+        const UM: f64 = 1e6;
+        const DEG: f64 = 180.0 / core::f64::consts::PI;
+        match piece {
+            Piece::Window(ind) => {
+                line.word("m").word(name).num(self.k as u64).num(self.rev as u64);
+                line.num(ind.revolutions as u64).bits(ind.speed / RPM);
+                for j in &ind.journals {
+                    line.bits(j.eccentricity).bits(j.attitude * DEG);
+                }
+                for &c in &ind.contact {
+                    line.bits(c);
+                }
+                for &n in &ind.impacts {
+                    line.num(n as u64);
+                }
+                for &l in &ind.lift {
+                    line.bits(l);
+                }
+            }
+            Piece::Probe(i, [alert, danger], v) => {
+                line.word("mp").word(name).num(self.rev as u64).num(*i as u64);
+                line.num(*alert as u64).num(*danger as u64);
+                for axis in 0..2 {
+                    let w = &v[5 * axis..5 * axis + 5];
+                    line.bits(w[0] * UM).bits(w[1] * DEG).bits(w[2] * UM).bits(w[3] * UM).bits(w[4] * UM);
+                }
+                line.bits(v[10] * UM);
+            }
         }
-        line.bits(p.smax * UM).send();
+        line.send();
     }
 }
 
-/// Steps monitored `run`, printing the indicators once a revolution and
-/// timing each step on its own (the `worst` line); the final state.
+/// Steps monitored `run`, printing the indicators of each revolution in
+/// the ticks after it (one piece a tick: [`Telemetry`]) and timing each
+/// tick's step and telemetry on its own (the `worst` line); the final
+/// state.
 #[inline(never)]
 fn monitored_printed_pass(sim: &mut Sim, run: &Run, h: f64, monitor: &mut Mon, line: &mut Line) -> [u8; STATE_BYTES] {
     build_monitored(sim, run, monitor);
@@ -594,31 +646,51 @@ fn monitored_printed_pass(sim: &mut Sim, run: &Run, h: f64, monitor: &mut Mon, l
         hex_line(line, "start", run.name, bytes);
     }
     let mut revolutions = monitor.revolutions();
-    // (ticks of the worst step and its k, of the worst without a revolution, of the worst indicators())
-    let (mut worst, mut worst_k, mut worst_plain, mut worst_indicators) = (0, 0, 0, 0);
+    let mut telemetry: Option<Telemetry> = None;
+    // (ticks of the worst tick and its k, of the worst without a revolution, of the worst telemetry piece)
+    let (mut worst, mut worst_k, mut worst_plain, mut worst_piece) = (0, 0, 0, 0);
     for k in 1..=run.steps {
         let t0 = ticks();
         step_monitored(sim, run, k, h, monitor);
-        let t1 = ticks() - t0;
+        let t1 = ticks();
+        let piece = telemetry.as_mut().and_then(|t| t.compute(monitor));
+        let t2 = ticks();
         let completed = monitor.revolutions() != revolutions;
         // (the first step builds the step operator: not counted)
-        if k > 1 && t1 > worst {
-            (worst, worst_k) = (t1, k);
+        if k > 1 && t2 - t0 > worst {
+            (worst, worst_k) = (t2 - t0, k);
         }
         if k > 1 && !completed {
-            worst_plain = worst_plain.max(t1);
+            worst_plain = worst_plain.max(t2 - t0);
+        }
+        if piece.is_some() {
+            worst_piece = worst_piece.max(t2 - t1);
+        }
+        match (&piece, &telemetry) {
+            (Some(p), Some(t)) => t.print(p, run.name, line),
+            (None, Some(_)) => telemetry = None,
+            _ => {}
         }
         if completed {
+            if telemetry.is_some() {
+                fail(format_args!(
+                    "{} step {k}: a revolution completed before the last one's telemetry was out",
+                    run.name
+                ));
+            }
             revolutions = monitor.revolutions();
-            let t2 = ticks();
-            let ind = monitor.indicators();
-            worst_indicators = worst_indicators.max(ticks() - t2);
-            indicator_lines(line, run.name, k, monitor, &ind);
+            telemetry = Some(Telemetry { k, rev: revolutions, next: 0 });
+        }
+    }
+    // (a revolution completed in the last steps: the rest of its telemetry)
+    if let Some(t) = telemetry.as_mut() {
+        while let Some(p) = t.compute(monitor) {
+            t.print(&p, run.name, line);
         }
     }
     let state = state_bytes(&sim.state());
     hex_line(line, "state", run.name, &state);
-    line.word("worst").word(run.name).num(worst).num(worst_k as u64).num(worst_plain).num(worst_indicators).send();
+    line.word("worst").word(run.name).num(worst).num(worst_k as u64).num(worst_plain).num(worst_piece).send();
     state
 }
 

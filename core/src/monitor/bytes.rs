@@ -191,7 +191,8 @@ impl<const C: usize, const R: usize> Monitor<C, R> {
     pub fn byte_len(&self) -> usize {
         let (mut m, mut all, mut one) = (self.clone(), Counter(16), Counter(0));
         fields(&mut all, &mut m, &mut 0, &mut false);
-        record(&mut one, &mut Record::<f64, C>::EMPTY.narrow());
+        let mut empty = Record::<f32, C>::EMPTY;
+        record(&mut one, &mut empty);
         all.0 + R * one.0
     }
 
@@ -210,7 +211,7 @@ impl<const C: usize, const R: usize> Monitor<C, R> {
         fields(&mut w, &mut m, &mut kept, &mut has_last);
         let mut slots = self.ring.iter();
         for _ in 0..R {
-            let mut r = slots.next().copied().unwrap_or(Record::<f64, C>::EMPTY.narrow());
+            let mut r = slots.next().copied().unwrap_or(Record::<f32, C>::EMPTY);
             record(&mut w, &mut r);
         }
         Ok(())
@@ -242,16 +243,15 @@ impl<const C: usize, const R: usize> Monitor<C, R> {
         }
         m.ring.clear();
         for slot in 0..R {
-            let mut rec = Record::<f64, C>::EMPTY.narrow();
+            let mut rec = Record::<f32, C>::EMPTY;
             record(&mut r, &mut rec);
             if slot < kept as usize {
-                let _ = m.ring.push_back(rec);
+                m.ring.push_back(rec);
             }
         }
         if r.bad {
             return Err(MonitorError::State("a value that is not a number"));
         }
-        m.resum();
         *self = m;
         Ok(())
     }

@@ -42,7 +42,7 @@
 use heapless::Vec;
 
 use super::sums::Terms;
-use super::{Monitor, ProbeSums, TAU};
+use super::{Monitor, ProbeSums, Record, TAU};
 use crate::layout::{MAX_BEARINGS, MAX_PEDESTALS, MAX_RUBS};
 
 /// An order's vector: amplitude (m, zero to peak) and phase lag (rad,
@@ -132,54 +132,113 @@ pub(super) fn mean_speed(duration: f64, n: f64) -> f64 {
 }
 
 /// What the alarms compare of a probe (module `alarm`): the larger of its
-/// x and y direct, and of their 1X amplitudes, as [`Indicators`] has them.
-pub(super) fn alarm_values(p: &ProbeSums<f64>, n: f64) -> (f64, f64) {
-    let once = |a: usize| {
-        let (c, s) = components(&p.terms[a], 1, n);
-        libm::hypot(c, s)
-    };
-    ((p.max[0] - p.min[0]).max(p.max[1] - p.min[1]), once(0).max(once(1)))
+/// x and y direct, and of their 1X amplitudes, as [`Indicators`] has them,
+/// from its window's extremes `max`, `min` and 1X sums `once` (`[S_c,
+/// S_s]` of x and of y; none: 1X not asked for, 0) over `n` revolutions.
+pub(super) fn alarm_values(max: [f64; 2], min: [f64; 2], once: Option<[[f64; 2]; 2]>, n: f64) -> (f64, f64) {
+    let pi_n = core::f64::consts::PI * n;
+    let amplitude = |s: [f64; 2]| libm::hypot(s[0] / pi_n, s[1] / pi_n);
+    let once = once.map_or(0.0, |[x, y]| amplitude(x).max(amplitude(y)));
+    ((max[0] - min[0]).max(max[1] - min[1]), once)
 }
 
-/// A probe's indicators from its window sums over `n` revolutions.
-fn probe(p: &ProbeSums<f64>, n: f64) -> ProbeIndicators {
-    let axis = |a: usize| {
-        let t = &p.terms[a];
-        let orders = core::array::from_fn(|k| {
-            let (c, s) = components(t, k, n);
-            // (atan2 is in [−π, π]: one turn added wraps it, as `wrap` would)
-            let phase = libm::atan2(s, c);
-            let phase = if phase < 0.0 { phase + TAU } else { phase };
-            Vector { amplitude: libm::hypot(c, s), phase: if phase >= TAU { 0.0 } else { phase } }
-        });
-        Axis { gap: t[0] / (TAU * n), direct: p.max[a] - p.min[a], orders }
-    };
-    let axes = [axis(0), axis(1)];
-    // 1X: a = A cos φ, b = A sin φ of x and y.
-    let ((ax, bx), (ay, by)) = (components(&p.terms[0], 1, n), components(&p.terms[1], 1, n));
-    ProbeIndicators {
-        axes,
-        smax: p.smax,
-        forward: 0.5 * libm::hypot(ax + by, ay - bx),
-        backward: 0.5 * libm::hypot(ax - by, ay + bx),
+/// Order `k`'s vector of one signal's sums `t` over `n` revolutions.
+fn vector(t: &Terms<f64>, k: usize, n: f64) -> Vector {
+    let (c, s) = components(t, k, n);
+    // (atan2 is in [−π, π]: one turn added wraps it, as `wrap` would)
+    let phase = libm::atan2(s, c);
+    let phase = if phase < 0.0 { phase + TAU } else { phase };
+    Vector { amplitude: libm::hypot(c, s), phase: if phase >= TAU { 0.0 } else { phase } }
+}
+
+/// One probe's window, summed ([`Monitor::probe`]): each of its
+/// indicators computed on its own, so that a telemetry computes only what
+/// it sends (the same numbers as [`Monitor::indicators`]' to the bit).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ProbeWindow {
+    sums: ProbeSums<f64>,
+    /// Revolutions summed (> 0).
+    n: f64,
+}
+
+impl ProbeWindow {
+    pub(super) fn new(sums: ProbeSums<f64>, n: usize) -> Self {
+        Self { sums, n: n as f64 }
+    }
+
+    /// Axis `axis`'s (0: x, 1: y) vector of order `k` (index into
+    /// [`super::ORDERS`]: 0 ½X, 1 1X, 2 2X, 3 3X).
+    pub fn vector(&self, axis: usize, k: usize) -> Vector {
+        vector(&self.sums.terms[axis], k, self.n)
+    }
+
+    /// [`ProbeWindow::vector`]'s amplitude alone (its phase not computed).
+    pub fn amplitude(&self, axis: usize, k: usize) -> f64 {
+        let (c, s) = components(&self.sums.terms[axis], k, self.n);
+        libm::hypot(c, s)
+    }
+
+    /// Axis `axis`'s peak-to-peak, m.
+    pub fn direct(&self, axis: usize) -> f64 {
+        self.sums.max[axis] - self.sums.min[axis]
+    }
+
+    /// Axis `axis`'s mean position, m.
+    pub fn gap(&self, axis: usize) -> f64 {
+        self.sums.terms[axis][0] / (TAU * self.n)
+    }
+
+    /// Smax, m.
+    pub fn smax(&self) -> f64 {
+        self.sums.smax
+    }
+
+    /// All of the probe's indicators.
+    pub fn indicators(&self) -> ProbeIndicators {
+        let axis = |a: usize| Axis {
+            gap: self.gap(a),
+            direct: self.direct(a),
+            orders: core::array::from_fn(|k| self.vector(a, k)),
+        };
+        let (p, n) = (&self.sums, self.n);
+        let axes = [axis(0), axis(1)];
+        // 1X: a = A cos φ, b = A sin φ of x and y.
+        let ((ax, bx), (ay, by)) = (components(&p.terms[0], 1, n), components(&p.terms[1], 1, n));
+        ProbeIndicators {
+            axes,
+            smax: p.smax,
+            forward: 0.5 * libm::hypot(ax + by, ay - bx),
+            backward: 0.5 * libm::hypot(ax - by, ay + bx),
+        }
     }
 }
 
-/// The indicators of the `n` revolutions the monitor keeps.
-pub(super) fn from_sums<const C: usize, const R: usize>(m: &Monitor<C, R>, n: usize) -> Indicators<C> {
-    let mut out = Indicators::<C> { revolutions: n, ..Default::default() };
+/// The indicators of the `n` revolutions the monitor keeps, of their sums
+/// `t` (the probes' only if `probes`, into room for `K ≥ C`: else the
+/// list is left empty).
+pub(super) fn from_sums<const C: usize, const R: usize, const K: usize>(
+    m: &Monitor<C, R>,
+    t: &Record<f64, C>,
+    n: usize,
+    probes: bool,
+) -> Indicators<K> {
+    let mut out = Indicators::<K> { revolutions: n, ..Default::default() };
     if n == 0 {
         // Nothing summed yet: every indicator 0.
-        out.probes.extend((0..m.channels.probes).map(|_| ProbeIndicators::default()));
+        if probes {
+            out.probes.extend((0..m.channels.probes).map(|_| ProbeIndicators::default()));
+        }
         out.journals.extend(m.channels.clearances.iter().map(|_| Journal::default()));
         out.contact.extend((0..m.channels.rubs).map(|_| 0.0));
         out.impacts.extend((0..m.channels.rubs).map(|_| 0));
         out.lift.extend((0..m.channels.pedestals).map(|_| 0.0));
         return out;
     }
-    let (t, nf) = (&m.totals, n as f64);
+    let nf = n as f64;
     out.speed = mean_speed(t.duration, nf);
-    out.probes.extend(t.probes[..m.channels.probes].iter().map(|p| probe(p, nf)));
+    if probes {
+        out.probes.extend(t.probes[..m.channels.probes].iter().map(|p| ProbeWindow::new(*p, n).indicators()));
+    }
     for (j, c) in m.channels.clearances.iter().enumerate() {
         let e = [t.journals[j][0] / (TAU * nf), t.journals[j][1] / (TAU * nf)];
         let size = libm::hypot(e[0], e[1]);

@@ -20,30 +20,60 @@
 //! angle, and one in which the angle stood still or went back, are
 //! dropped.
 
-use heapless::Deque;
-
 use crate::layout::{MAX_BEARINGS, MAX_PEDESTALS, MAX_RUBS};
 
 pub mod alarm;
 mod bytes;
 pub mod indicators;
+mod ring;
 mod sums;
 
 pub use alarm::{AlarmSettings, Alarms, DirectLevels, Levels};
-pub use indicators::{Axis, Indicators, Journal, ProbeIndicators, Vector};
+pub use indicators::{Axis, Indicators, Journal, ProbeIndicators, ProbeWindow, Vector};
 pub use sums::ORDERS;
 
+use ring::Ring;
 use sums::{add_segment, basis, basis_at_keyphasor, Basis, Terms, TERMS};
 
 const TAU: f64 = core::f64::consts::TAU;
 
-/// `x` wrapped to `[0, period)`.
+/// `x` wrapped to `[0, period)` (`period` positive and finite; NaN for an
+/// `x` that is not finite).
 pub(crate) fn wrap(x: f64, period: f64) -> f64 {
-    let r = libm::fmod(x, period);
+    let r = remainder(x, period);
     let r = if r < 0.0 { r + period } else { r };
     // (a tiny negative `r` rounds up to the period itself)
     if r >= period {
         0.0
+    } else {
+        r
+    }
+}
+
+/// `fmod(x, period)` (`period` positive and finite): the exact remainder
+/// of `x` towards zero, by subtracting `period·2^k` from `|x|` for `k` down
+/// to 0 wherever it fits, each subtraction exact (Sterbenz: `p ≤ r < 2p`),
+/// so the same number as libm's `fmod`, in a few instructions for an angle
+/// within a few turns (and without the 3 KB of `fmod`'s code).
+fn remainder(x: f64, period: f64) -> f64 {
+    if !x.is_finite() {
+        return f64::NAN;
+    }
+    let mut r = libm::fabs(x);
+    if r >= period {
+        let mut p = period;
+        while p <= 0.5 * r {
+            p *= 2.0;
+        }
+        while p >= period {
+            if r >= p {
+                r -= p;
+            }
+            p *= 0.5;
+        }
+    }
+    if x.is_sign_negative() {
+        -r
     } else {
         r
     }
@@ -132,6 +162,20 @@ struct ProbeSums<T> {
     smax: T,
 }
 
+impl ProbeSums<f64> {
+    /// Adds a kept revolution's to these (a window's).
+    fn add(&mut self, p: &ProbeSums<f32>) {
+        for axis in 0..2 {
+            for (a, b) in self.terms[axis].iter_mut().zip(&p.terms[axis]) {
+                *a += *b as f64;
+            }
+            self.max[axis] = self.max[axis].max(p.max[axis] as f64);
+            self.min[axis] = self.min[axis].min(p.min[axis] as f64);
+        }
+        self.smax = self.smax.max(p.smax as f64);
+    }
+}
+
 /// Everything kept of one revolution: its sums in `T`, its fault times.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Record<T, const C: usize> {
@@ -146,6 +190,23 @@ struct Record<T, const C: usize> {
     impacts: [u16; MAX_RUBS],
     /// Each pedestal's time lifted from its seat, s.
     lift: [T; MAX_PEDESTALS],
+}
+
+impl<const C: usize> Record<f32, C> {
+    /// An empty revolution's, narrowed.
+    const EMPTY: Self = Self {
+        duration: 0.0,
+        probes: [ProbeSums {
+            terms: [[0.0; TERMS]; 2],
+            max: [f32::NEG_INFINITY; 2],
+            min: [f32::INFINITY; 2],
+            smax: 0.0,
+        }; C],
+        journals: [[0.0; 2]; MAX_BEARINGS],
+        contact: [0.0; MAX_RUBS],
+        impacts: [0; MAX_RUBS],
+        lift: [0.0; MAX_PEDESTALS],
+    };
 }
 
 impl<const C: usize> Record<f64, C> {
@@ -164,36 +225,40 @@ impl<const C: usize> Record<f64, C> {
     };
 
     /// Kept in single precision (relative rounding `6e-8`: a ring of `R`
-    /// revolutions of every probe fits a microcontroller's RAM).
-    fn narrow(&self) -> Record<f32, C> {
-        let p = |p: &ProbeSums<f64>| ProbeSums {
-            terms: p.terms.map(|t| t.map(|x| x as f32)),
-            max: p.max.map(|x| x as f32),
-            min: p.min.map(|x| x as f32),
-            smax: p.smax as f32,
-        };
-        Record {
-            duration: self.duration,
-            probes: core::array::from_fn(|i| p(&self.probes[i])),
-            journals: self.journals.map(|j| j.map(|x| x as f32)),
-            contact: self.contact.map(|x| x as f32),
-            impacts: self.impacts,
-            lift: self.lift.map(|x| x as f32),
+    /// revolutions of every probe fits a microcontroller's RAM), written
+    /// into `out` field by field, each field of these left empty as it goes
+    /// (one pass, no record-sized temporary).
+    fn take_into(&mut self, out: &mut Record<f32, C>) {
+        let narrow = |x: &mut f64, empty: f64| core::mem::replace(x, empty) as f32;
+        out.duration = core::mem::take(&mut self.duration);
+        for (o, p) in out.probes.iter_mut().zip(&mut self.probes) {
+            for axis in 0..2 {
+                for (o, x) in o.terms[axis].iter_mut().zip(&mut p.terms[axis]) {
+                    *o = narrow(x, 0.0);
+                }
+                o.max[axis] = narrow(&mut p.max[axis], f64::NEG_INFINITY);
+                o.min[axis] = narrow(&mut p.min[axis], f64::INFINITY);
+            }
+            o.smax = narrow(&mut p.smax, 0.0);
+        }
+        for (o, j) in out.journals.iter_mut().zip(&mut self.journals) {
+            *o = [narrow(&mut j[0], 0.0), narrow(&mut j[1], 0.0)];
+        }
+        for (o, x) in out.contact.iter_mut().zip(&mut self.contact) {
+            *o = narrow(x, 0.0);
+        }
+        out.impacts = core::mem::take(&mut self.impacts);
+        for (o, x) in out.lift.iter_mut().zip(&mut self.lift) {
+            *o = narrow(x, 0.0);
         }
     }
 
-    /// Adds a kept revolution to these (a window's) sums.
-    fn add(&mut self, r: &Record<f32, C>) {
+    /// Adds a kept revolution to these (a window's) sums, of its first
+    /// `probes` probes (the others' stay empty).
+    fn add(&mut self, r: &Record<f32, C>, probes: usize) {
         self.duration += r.duration;
-        for (w, p) in self.probes.iter_mut().zip(&r.probes) {
-            for axis in 0..2 {
-                for (a, b) in w.terms[axis].iter_mut().zip(&p.terms[axis]) {
-                    *a += *b as f64;
-                }
-                w.max[axis] = w.max[axis].max(p.max[axis] as f64);
-                w.min[axis] = w.min[axis].min(p.min[axis] as f64);
-            }
-            w.smax = w.smax.max(p.smax as f64);
+        for (w, p) in self.probes[..probes].iter_mut().zip(&r.probes) {
+            w.add(p);
         }
         for (a, b) in self.journals.iter_mut().zip(&r.journals) {
             *a = [a[0] + b[0] as f64, a[1] + b[1] as f64];
@@ -258,10 +323,11 @@ pub struct Monitor<const C: usize, const R: usize> {
     /// and has turned forward throughout.
     present: Record<f64, C>,
     whole: bool,
-    /// The kept revolutions, oldest first (at most `window`).
-    ring: Deque<Record<f32, C>, R>,
-    /// The sums of the kept revolutions.
-    totals: Record<f64, C>,
+    /// The kept revolutions, oldest first (at most `window`). The
+    /// window's sums are not kept: they are summed from these, oldest
+    /// first, when asked for, and only those asked for (the close of a
+    /// revolution sums the few that the reference and the alarms read).
+    ring: Ring<Record<f32, C>, R>,
     /// The mean each probe's Smax is measured from: the window's as the
     /// present revolution began (the first sample's position before).
     reference: [[f64; 2]; C],
@@ -320,10 +386,9 @@ impl<const C: usize, const R: usize> Monitor<C, R> {
             settings,
             angle: 0.0,
             last: None,
-            present: Record::EMPTY,
+            present: Record::<f64, C>::EMPTY,
             whole: false,
-            ring: Deque::new(),
-            totals: Record::EMPTY,
+            ring: Ring::new(Record::<f32, C>::EMPTY),
             reference: [[0.0; 2]; C],
             completed: 0,
             alarms: Alarms::default(),
@@ -358,11 +423,10 @@ impl<const C: usize, const R: usize> Monitor<C, R> {
         let angle = wrap(angle, TAU);
         self.angle = angle;
         self.last = None;
-        self.present = Record::EMPTY;
+        self.present = Record::<f64, C>::EMPTY;
         // (a start at the keyphasor begins a whole revolution)
         self.whole = angle == 0.0;
         self.ring.clear();
-        self.totals = Record::EMPTY;
         self.reference = [[0.0; 2]; C];
         self.completed = 0;
         self.alarms = Alarms::default();
@@ -471,34 +535,71 @@ impl<const C: usize, const R: usize> Monitor<C, R> {
     /// summed and the alarms run.
     fn complete(&mut self) {
         if self.whole {
-            if self.ring.len() == self.window {
-                self.ring.pop_front();
-            }
-            let _ = self.ring.push_back(self.present.narrow());
+            self.present.take_into(self.ring.push_slot(self.window));
             self.completed = self.completed.saturating_add(1);
-            self.resum();
-            let n = self.ring.len() as f64;
-            for i in 0..self.channels.probes {
-                let t = &self.totals.probes[i].terms;
-                self.reference[i] = [t[0][0] / (TAU * n), t[1][0] / (TAU * n)];
-            }
-            if self.ring.len() == self.window {
-                // (the alarms' values only: the indicators are not needed)
-                let speed = indicators::mean_speed(self.totals.duration, n);
-                let values = self.totals.probes[..self.channels.probes].iter().map(|p| indicators::alarm_values(p, n));
-                self.alarms.update(&self.settings, speed, values);
-            }
+            self.close();
+        } else {
+            self.present = Record::<f64, C>::EMPTY;
         }
-        self.present = Record::EMPTY;
         self.whole = true;
     }
 
-    /// The window's sums, of the kept revolutions.
-    fn resum(&mut self) {
-        self.totals = Record::EMPTY;
+    /// A revolution kept: the next one's Smax reference and the alarms,
+    /// from the only window sums they read (each probe's mean, and for
+    /// the alarms its extremes, and its 1X only if a 1X level is set: a
+    /// relay of level 0 reads no value), in one pass over the ring, summed
+    /// as [`Monitor::indicators`] sums them (oldest first, in double
+    /// precision; the extremes compared in single precision, which the
+    /// exact conversion to double keeps), so to the same bits.
+    fn close(&mut self) {
+        let (n, full) = (self.ring.len() as f64, self.ring.len() == self.window);
+        let probes = self.channels.probes;
+        let once_on = full && (self.settings.once.alert > 0.0 || self.settings.once.danger > 0.0);
+        let mut duration = 0.0;
+        let mut mean = [[0.0; 2]; C];
+        let mut once = [[[0.0; 2]; 2]; C];
+        let (mut max, mut min) = ([[f32::NEG_INFINITY; 2]; C], [[f32::INFINITY; 2]; C]);
         for r in self.ring.iter() {
-            self.totals.add(r);
+            duration += r.duration;
+            for (i, p) in r.probes[..probes].iter().enumerate() {
+                for a in 0..2 {
+                    mean[i][a] += p.terms[a][0] as f64;
+                }
+                if full {
+                    for a in 0..2 {
+                        max[i][a] = max[i][a].max(p.max[a]);
+                        min[i][a] = min[i][a].min(p.min[a]);
+                    }
+                }
+                if once_on {
+                    for a in 0..2 {
+                        once[i][a][0] += p.terms[a][3] as f64;
+                        once[i][a][1] += p.terms[a][4] as f64;
+                    }
+                }
+            }
         }
+        for (reference, m) in self.reference.iter_mut().zip(&mean).take(probes) {
+            *reference = [m[0] / (TAU * n), m[1] / (TAU * n)];
+        }
+        if full {
+            let speed = indicators::mean_speed(duration, n);
+            let value = |i: usize| {
+                let (max, min) = (max[i].map(f64::from), min[i].map(f64::from));
+                indicators::alarm_values(max, min, once_on.then_some(once[i]), n)
+            };
+            self.alarms.update(&self.settings, speed, (0..probes).map(value));
+        }
+    }
+
+    /// The window's sums, of the kept revolutions (the probes' only if
+    /// `probes`).
+    fn sums(&self, probes: bool) -> Record<f64, C> {
+        let mut t = Record::<f64, C>::EMPTY;
+        for r in self.ring.iter() {
+            t.add(r, if probes { self.channels.probes } else { 0 });
+        }
+        t
     }
 
     /// Whether the window is full (the indicators are of `window` whole
@@ -516,6 +617,59 @@ impl<const C: usize, const R: usize> Monitor<C, R> {
     /// first whole revolution; [`Monitor::ready`] says whether the
     /// window is full).
     pub fn indicators(&self) -> Indicators<C> {
-        indicators::from_sums(self, self.ring.len())
+        indicators::from_sums(self, &self.sums(true), self.ring.len(), true)
+    }
+
+    /// [`Monitor::indicators`] but the probes' (no room for them: a value
+    /// of a few hundred bytes): the speed, the journals, the faults. With [`Monitor::probe`] a
+    /// telemetry spreads the indicators over several calls, each a
+    /// fraction of the cost of all of them.
+    pub fn window_indicators(&self) -> Indicators<0> {
+        indicators::from_sums(self, &self.sums(false), self.ring.len(), false)
+    }
+
+    /// Probe `i`'s window summed, whose indicators are computed one by one
+    /// as asked for ([`ProbeWindow`]), to the bits of
+    /// [`Monitor::indicators`]' ; none for no such probe or before the
+    /// first whole revolution.
+    pub fn probe(&self, i: usize) -> Option<ProbeWindow> {
+        if i >= self.channels.probes || self.ring.is_empty() {
+            return None;
+        }
+        let mut sums = Record::<f64, C>::EMPTY.probes[0];
+        for r in self.ring.iter() {
+            sums.add(&r.probes[i]);
+        }
+        Some(ProbeWindow::new(sums, self.ring.len()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::remainder;
+
+    /// The remainder is libm's `fmod`, bit for bit.
+    #[test]
+    fn the_remainder_is_fmod() {
+        let tau = core::f64::consts::TAU;
+        let mut x = 1.0e-300;
+        let mut values = heapless::Vec::<f64, 2048>::new();
+        while x < 1.0e300 {
+            for v in [x, -x, x * 1.37, tau * x, 2.0 * tau - x] {
+                let _ = values.push(v);
+            }
+            x *= 1.5;
+        }
+        for v in
+            [0.0, -0.0, tau, 2.0 * tau, 4.0 * tau, -tau, tau - 1e-16, 12.566370614359172, f64::MAX, f64::MIN_POSITIVE]
+        {
+            let _ = values.push(v);
+        }
+        for &v in &values {
+            for p in [tau, 2.0 * tau, 1.0, 0.3] {
+                assert_eq!(remainder(v, p).to_bits(), libm::fmod(v, p).to_bits(), "fmod({v:e}, {p})");
+            }
+        }
+        assert!(remainder(f64::INFINITY, tau).is_nan() && remainder(f64::NAN, tau).is_nan());
     }
 }

@@ -82,10 +82,18 @@ impl<const N: usize, const H: usize, const NL: usize> Simulator<N, H, NL> {
             return Err(StepError::Monitor(MonitorError::Sample));
         }
         let Self { model, engine, state, last_stats, .. } = self;
-        let result = drive::<N, H, NL>(model, engine, state, last_stats, interval, speed, &mut |m, s, h, turned| {
-            // (the channels match: a sample cannot be refused)
-            let _ = sample(m, s, h, turned, monitor);
-        });
+        let result = drive::<N, H, NL>(
+            model,
+            engine,
+            state,
+            last_stats,
+            interval,
+            speed,
+            Some(&mut |m, s, h, turned| {
+                // (the channels match: a sample cannot be refused)
+                let _ = sample(m, s, h, turned, monitor);
+            }),
+        );
         if result.is_err() {
             // (the channels match, checked above)
             let _ = self.start_monitor(monitor);

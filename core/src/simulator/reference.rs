@@ -27,7 +27,7 @@ impl<const N: usize, const H: usize, const NL: usize> Reference<N, H, NL> {
     /// [`Simulator::step`] with the reference algorithm.
     pub fn step(&mut self, sim: &mut Simulator<N, H, NL>, interval: f64, speed: f64) -> Result<(), StepError> {
         let Simulator { model, state, last_stats, .. } = sim;
-        drive::<N, H, NL>(model, self, state, last_stats, interval, speed, &mut |_, _, _, _| {})
+        drive::<N, H, NL>(model, self, state, last_stats, interval, speed, None)
     }
 }
 
