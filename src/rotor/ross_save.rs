@@ -5,10 +5,15 @@
 //! equilibrium at each speed of the table (`rotorbed export-ross`). The
 //! reverse of [`super::ross`].
 //!
+//! A pedestal is written as ROSS models one: a `PointMass` at a node
+//! beyond the shaft's (the shaft's last node + 1 + its index), the bearing
+//! it carries linked to it (`n_link`), and a `BearingElement` from it to
+//! the ground with the pedestal's stiffness and damping in x and y (in y
+//! the linear support k_f3: a loose bolt is left out) — what
+//! [`super::ross`] reads back as the pedestal.
+//!
 //! What ROSS's linear rotor has no place for is not written, and the file
-//! says so in its head: rubs, looseness, unbalances, probes. A rotor with
-//! pedestals is refused (ROSS models a support's mass as a point mass with
-//! linked bearings, which this writer does not write).
+//! says so in its head: rubs, looseness, unbalances, probes.
 
 use std::fmt::Write;
 
@@ -24,13 +29,6 @@ fn list(v: impl IntoIterator<Item = f64>) -> String {
 /// coefficients (1/s, s), `tables[b]` bearing `b`'s coefficients at the
 /// speeds of the table (rad/s, ascending, the same for every bearing).
 pub fn ross_file(rotor: &Rotor, alpha_beta: [f64; 2], tables: &[Vec<Coefficients>]) -> Result<String, String> {
-    if !rotor.pedestals.is_empty() {
-        return Err(format!(
-            "rotor \"{}\" has pedestals: ROSS models a support's mass as a point mass with linked bearings, which \
-             export-ross does not write; put its bearings on the ground to export it",
-            rotor.name
-        ));
-    }
     let mut out = String::new();
     let w = &mut out;
     let _ = writeln!(w, "# Written by rotorbed export-ross from rotor \"{}\" ({}).", rotor.name, rotor.description);
@@ -41,14 +39,27 @@ pub fn ross_file(rotor: &Rotor, alpha_beta: [f64; 2], tables: &[Vec<Coefficients
     let _ = writeln!(w, "[parameters]\ndefault_damping_ratio = 0.0");
     let _ = writeln!(w, "alpha = {}\nbeta = {}", num(alpha_beta[0]), num(alpha_beta[1]));
     let tag = |i: usize, e: &super::Element| e.tag.clone().unwrap_or_else(|| format!("Shaft Element {i}"));
-    for (i, e) in rotor.elements.iter().enumerate() {
-        let _ = writeln!(w, "\n[\"ShaftElement_{}\"]", tag(i, e));
-        let _ = writeln!(w, "L = {}", num(e.length));
-        let _ = writeln!(w, "idl = {}\nodl = {}", num(e.inner[0]), num(e.outer[0]));
-        let _ = writeln!(w, "idr = {}\nodr = {}", num(e.inner[1]), num(e.outer[1]));
+    // Every layer of a section an element of its own at the section's n
+    // (ROSS adds them), with its material.
+    let sections = || {
+        rotor.elements.iter().enumerate().flat_map(move |(i, e)| {
+            let first = (tag(i, e), e.outer, e.inner, e.material);
+            let layers = e
+                .layers
+                .iter()
+                .enumerate()
+                .map(move |(k, l)| (format!("{} layer {}", tag(i, e), k + 2), l.outer, l.inner, l.material));
+            std::iter::once(first).chain(layers).map(move |s| (i, e.length, s))
+        })
+    };
+    for (i, length, (tag, outer, inner, _)) in sections() {
+        let _ = writeln!(w, "\n[\"ShaftElement_{tag}\"]");
+        let _ = writeln!(w, "L = {}", num(length));
+        let _ = writeln!(w, "idl = {}\nodl = {}", num(inner[0]), num(outer[0]));
+        let _ = writeln!(w, "idr = {}\nodr = {}", num(inner[1]), num(outer[1]));
         let _ = writeln!(w, "n = {i}\naxial_force = 0\ntorque = 0");
         let _ = writeln!(w, "shear_effects = true\nrotary_inertia = true\ngyroscopic = true");
-        let _ = writeln!(w, "shear_method_calc = \"cowper\"\ntag = {}\nalpha = 0.0\nbeta = 0.0", quote(&tag(i, e)));
+        let _ = writeln!(w, "shear_method_calc = \"cowper\"\ntag = {}\nalpha = 0.0\nbeta = 0.0", quote(&tag));
     }
     for d in &rotor.discs {
         let e = &d.element;
@@ -79,11 +90,26 @@ pub fn ross_file(rotor: &Rotor, alpha_beta: [f64; 2], tables: &[Vec<Coefficients
             let _ = writeln!(w, "frequency = {}", list(table.iter().map(|c| c.speed)));
         }
         let _ = writeln!(w, "interpolation = \"linear\"\nn = {}\nscale_factor = 1\ntag = {}", b.node, quote(&b.name));
+        if let Some(p) = b.pedestal {
+            let _ = writeln!(w, "n_link = {}", rotor.n_nodes() + p);
+        }
     }
-    for (i, e) in rotor.elements.iter().enumerate() {
-        let m = &rotor.materials[e.material];
+    for (p, ped) in rotor.pedestals.iter().enumerate() {
+        let n = rotor.n_nodes() + p;
+        let _ = writeln!(w, "\n[\"PointMass_{}\"]", ped.name);
+        let m = num(ped.mass);
+        let _ = writeln!(w, "n = {n}\nm = {m}\nmx = {m}\nmy = {m}\nmz = {m}\ntag = {}", quote(&ped.name));
+        let support = format!("{}_support", ped.name);
+        let _ = writeln!(w, "\n[\"BearingElement_{support}\"]");
+        let [kx, ky] = ped.stiffness.map(|k| list([k]));
+        let [cx, cy] = ped.damping.map(|c| list([c]));
+        let _ = writeln!(w, "kxx = {kx}\nkyy = {ky}\ncxx = {cx}\ncyy = {cy}");
+        let _ = writeln!(w, "n = {n}\nscale_factor = 1\ntag = {}", quote(&support));
+    }
+    for (_, _, (tag, _, _, material)) in sections() {
+        let m = &rotor.materials[material];
         let g = m.material.youngs_modulus / (2.0 * (1.0 + m.material.poisson_ratio));
-        let _ = writeln!(w, "\n[\"ShaftElement_{}\".material]", tag(i, e));
+        let _ = writeln!(w, "\n[\"ShaftElement_{tag}\".material]");
         let _ = writeln!(w, "name = {}\nrho = {}", quote(&m.name), num(m.material.density));
         let _ = writeln!(w, "E = {}\nG_s = {}", num(m.material.youngs_modulus), num(g));
     }
