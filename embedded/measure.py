@@ -39,19 +39,21 @@ memory.x, and the internal step h (s):
      "stack_bytes": {...}, "simulator_bytes": ..., "time_step_s": ...,
      "rotor": name, "sizes": {"H": ..., "N": ..., "NL": ...} (an image's),
      "capacities": "compact" or "full",
-     "monitor": {"m7": {"steady_8000": {"step": ..., "step_alone": ...,
+     "monitor": {"m7": {"steady_8000": {"step": ..., "step_alone": ..., "cost": ...,
                                         "worst_step": ..., "worst_step_without_revolution": ...,
-                                        "indicators": ...}, "rubbing_3000": ..., "ramp": ...},
+                                        "telemetry_piece": ...}, "rubbing_3000": ..., "ramp": ...},
                  "m4f": {...}, "monitor_bytes": ...}}
 
 `monitor`: the indicators' cost. Instructions per internal step of the
 monitored runs (`Simulator::step_monitored`, window 8 revolutions) against
-the same run's steps alone (`step_alone`, the unmonitored run of the key);
-the worst step of the run (after the first: the step in which a
-revolution completes, the window is summed and the alarms run), the worst
-step in which none completes, and the worst call of `Monitor::indicators`
-(once a revolution, for the telemetry), each timed on its own (resolution
-40 instructions, one `ticks()` read included); `monitor_bytes`:
+the same run's steps alone (`step_alone`, the unmonitored run of the key),
+and their difference (`cost`, the monitor's own); the worst tick of the
+run (after the first: the step and the telemetry computed in that tick,
+the step in which a revolution completes and the monitor closes it), the
+worst tick in which none completes (its telemetry piece included), and the
+worst telemetry piece alone (the window's indicators, or one probe's
+printed ones: one a tick after a revolution), each timed on its own
+(resolution 40 instructions, one `ticks()` read included); `monitor_bytes`:
 size_of::<Monitor>() (in RAM, counted in `ram_bytes`).
 """
 import json
@@ -200,11 +202,12 @@ def measure(say, image=None, m7_opt=None):
             if l[0] == "worst":
                 worst, k, plain, ind = int(l[2]) * per_tick, int(l[3]), int(l[4]) * per_tick, int(l[5]) * per_tick
                 monitored.setdefault(MON_KEYS[l[1]], {}).update(
-                    {"worst_step": worst, "worst_step_without_revolution": plain, "indicators": ind})
-                say(f"  monitored {l[1]}: worst step {worst} (step {k}), worst without a revolution {plain},"
-                    f" Monitor::indicators {ind}")
+                    {"worst_step": worst, "worst_step_without_revolution": plain, "telemetry_piece": ind})
+                say(f"  monitored {l[1]}: worst tick {worst} (step {k}), worst without a revolution {plain},"
+                    f" worst telemetry piece {ind}")
         for run, m in monitored.items():
             m["step_alone"] = per_run.get(run)
+            m["cost"] = m["step"] - m["step_alone"]
             say(f"  monitor {run}: {m['step']} instructions a step against {m['step_alone']} alone"
                 f" (+{m['step'] - m['step_alone']})")
         result[key] = per_run
