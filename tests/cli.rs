@@ -95,6 +95,8 @@ fn sweep_writes_the_waterfalls_and_the_peaks() {
         "0.5",
         "--record",
         "1",
+        "--monitor-revolutions",
+        "4",
         "--faults",
         "none",
         "--out",
@@ -678,8 +680,15 @@ fn sweep_and_runup_run_a_rotor_file() {
     let probes = ["impeller", "bearing_drive", "bearing_pump"];
     let dir = scratch("sweep-overhung");
     let line =
-        "sweep --rotor rotors/overhung.toml --from-rpm 1500 --to-rpm 3000 --step-rpm 1500 --settle 0.3 --record 0.3";
+        "sweep --rotor rotors/overhung.toml --from-rpm 1500 --to-rpm 3000 --step-rpm 1500 --settle 0.3 --record 0.3 --monitor-revolutions 4";
     let out = succeeds_into(&dir, line);
+    // The monitor: one row a speed, the probes' columns, its pictures.
+    let (monitor_header, monitor_rows) = read_csv(&dir.join("monitor.csv"));
+    assert_eq!(monitor_rows.len(), 2);
+    assert!(monitor_header.contains(&"impeller_y_1x_m".to_string()), "{monitor_header:?}");
+    for name in ["bode", "polar", "centreline"] {
+        assert_png(&dir.join(format!("{name}.png")));
+    }
     let (header, rows) = read_csv(&dir.join("peaks.csv"));
     let mut expected = vec!["speed_rpm".to_string()];
     for p in probes {

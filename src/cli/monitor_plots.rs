@@ -1,7 +1,8 @@
 //! The pictures a diagnostician reads a run-up by, from the monitor's log
 //! ([`super::monitoring`]) and the recorded samples: the Bode plot, the
 //! polar plot of 1X, the journals' centreline, the full-spectrum cascade
-//! and orbits at chosen speeds (docs/monitoring.md reads each).
+//! and orbits at chosen speeds (docs/monitoring.md reads each). A sweep
+//! draws the first three from its rows, one a speed ([`draw_monitor`]).
 
 use std::f64::consts::TAU;
 use std::path::Path;
@@ -40,6 +41,19 @@ pub struct Run<'a> {
     pub samples: Samples<'a>,
 }
 
+/// What the monitor's pictures (Bode, polar, centreline) are drawn from
+/// besides the rows: a run-up's log or a sweep's rows, one a speed.
+pub struct View<'a> {
+    /// The run, for titles.
+    pub label: &'a str,
+    /// The monitor's channels' names.
+    pub names: &'a Names,
+    /// The monitor's window, revolutions.
+    pub window: usize,
+    /// Each film journal's radial clearance, m.
+    pub clearances: &'a [f64],
+}
+
 /// The axes' names for people, x then y.
 const AXES: [&str; 2] = ["x (horizontal)", "y (vertical)"];
 
@@ -62,10 +76,12 @@ fn speed_notes(points: &[(f64, f64)], speeds: &[f64], count: usize, gap: f64, un
         return notes;
     }
     let step = nice((hi - lo) / count as f64);
-    let mut next = (lo / step).ceil() * step;
+    // (a speed a hair below a round one, a window's mean, counts as it)
+    let slack = 1e-6 * step;
+    let mut next = ((lo - slack) / step).ceil() * step;
     for (&p, &s) in points.iter().zip(speeds) {
-        if s >= next {
-            let round = (s / step).floor() * step;
+        if s + slack >= next {
+            let round = ((s + slack) / step).floor() * step;
             if notes.iter().all(|n| (n.at.0 - p.0).hypot(n.at.1 - p.1) >= gap) {
                 notes.push(Note { at: p, text: format!("{round:.0}{unit}") });
             }
@@ -107,16 +123,23 @@ pub fn draw(dir: &Path, run: &Run, orbit_rpm: &[f64], spectrum_len: usize) -> Re
             run.log.window
         ));
     }
-    bode(dir, run, &rows)?;
-    polar(dir, run, &rows)?;
-    centreline(dir, run, &rows)?;
+    let view = View { label: run.label, names: run.names, window: run.log.window, clearances: &run.log.clearances };
+    draw_monitor(dir, &view, &rows)?;
     full_spectrum(dir, run, spectrum_len)?;
     orbits(dir, run, &rows, orbit_rpm)
 }
 
+/// Draws `bode.png`, `polar.png` and `centreline.png` into `dir` from
+/// `rows` (in speed order).
+pub fn draw_monitor(dir: &Path, view: &View, rows: &[&Row]) -> Result<(), CliError> {
+    bode(dir, view, rows)?;
+    polar(dir, view, rows)?;
+    centreline(dir, view, rows)
+}
+
 /// `bode.png`: each probe's ½X, 1X and 2X amplitude and 1X phase lag
 /// against speed, x and y.
-fn bode(dir: &Path, run: &Run, rows: &[&Row]) -> Result<(), CliError> {
+fn bode(dir: &Path, run: &View, rows: &[&Row]) -> Result<(), CliError> {
     let speed = |r: &Row| rpm(r.indicators.speed);
     let titles: Vec<[String; 2]> = run
         .names
@@ -160,13 +183,13 @@ fn bode(dir: &Path, run: &Run, rows: &[&Row]) -> Result<(), CliError> {
             notes: vec![],
         });
     }
-    let title = format!("Bode plot (monitor, {} revolutions a window), {}", run.log.window, run.label);
+    let title = format!("Bode plot (monitor, {} revolutions a window), {}", run.window, run.label);
     panels(&dir.join("bode.png"), &title, 2, (900, 450), &list)
 }
 
 /// `polar.png`: each probe's 1X vector of x and y as a locus, phase lag
 /// clockwise from the right, amplitude the radius, speeds marked.
-fn polar(dir: &Path, run: &Run, rows: &[&Row]) -> Result<(), CliError> {
+fn polar(dir: &Path, run: &View, rows: &[&Row]) -> Result<(), CliError> {
     let speeds: Vec<f64> = rows.iter().map(|r| rpm(r.indicators.speed)).collect();
     let titles: Vec<String> = run.names.probes.iter().map(|(_, n)| format!("{n}: 1X")).collect();
     let mut list = Vec::new();
@@ -212,12 +235,12 @@ fn polar(dir: &Path, run: &Run, rows: &[&Row]) -> Result<(), CliError> {
 
 /// `centreline.png`: each film journal's mean position in its clearance
 /// circle against speed.
-fn centreline(dir: &Path, run: &Run, rows: &[&Row]) -> Result<(), CliError> {
+fn centreline(dir: &Path, run: &View, rows: &[&Row]) -> Result<(), CliError> {
     let speeds: Vec<f64> = rows.iter().map(|r| rpm(r.indicators.speed)).collect();
     let titles: Vec<String> = run.names.journals.iter().map(|(_, n)| format!("{n}: journal centreline")).collect();
     let mut list = Vec::new();
     for (j, title) in titles.iter().enumerate() {
-        let c = run.log.clearances[j] * UM;
+        let c = run.clearances[j] * UM;
         let path: Vec<(f64, f64)> = rows
             .iter()
             .map(|r| {

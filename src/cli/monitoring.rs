@@ -1,7 +1,7 @@
 //! The monitor `rotorbed runup` feeds at every internal step
 //! (`rotorbed_core::monitor`, docs/monitoring.md): its window, its alarm
 //! settings, the indicators logged at each completed revolution and their
-//! CSV, `monitor.csv`.
+//! CSV, `monitor.csv` (which `rotorbed sweep` writes too, one row a speed).
 
 use std::io::Write;
 use std::path::Path;
@@ -153,14 +153,15 @@ pub fn rpm(speed: f64) -> f64 {
 /// The order names in column names, [`ORDERS`]' order.
 const ORDER_STEMS: [&str; 4] = ["half_x", "1x", "2x", "3x"];
 
-/// Writes `monitor.csv` in `dir`: one row a completed revolution — the
+/// Writes `monitor.csv` in `dir`, one row each of `rows` (a run-up's: one
+/// a completed revolution; a sweep's: one a speed) — the
 /// time (s), the window's revolutions and mean speed (rpm); each probe's
 /// x and y gap and direct (m), ½X, 1X, 2X, 3X amplitudes (m, zero to
 /// peak) and phase lags (degrees); its Smax and forward and backward 1X
 /// (m); each film journal's mean position (m), eccentricity ratio and
 /// attitude (degrees); each rub's contact fraction and impacts; each
 /// pedestal's lift fraction; each probe's alert and danger (0 or 1).
-pub fn write_csv(dir: &Path, names: &Names, log: &Log) -> Result<(), CliError> {
+pub fn write_csv(dir: &Path, names: &Names, rows: &[Row]) -> Result<(), CliError> {
     debug_assert_eq!(ORDERS.len(), ORDER_STEMS.len());
     let path = dir.join("monitor.csv");
     let io = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
@@ -193,7 +194,7 @@ pub fn write_csv(dir: &Path, names: &Names, log: &Log) -> Result<(), CliError> {
         header.extend([format!("{p}_alert"), format!("{p}_danger")]);
     }
     writeln!(out, "{}", header.join(",")).map_err(io)?;
-    for row in &log.rows {
+    for row in rows {
         let ind = &row.indicators;
         let mut v = vec![format!("{:.6}", row.time_s), ind.revolutions.to_string(), format!("{:.3}", rpm(ind.speed))];
         for p in &ind.probes {

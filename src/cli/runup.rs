@@ -467,7 +467,7 @@ fn analyse(args: &Args, ramp: &Ramp, report: &Report) -> Result<(), CliError> {
             print_bands(&described[s].1, args.band_threshold, &grid, &column(&cells, s));
         }
     }
-    monitoring::write_csv(&args.out, ramp.names, ramp.log)?;
+    monitoring::write_csv(&args.out, ramp.names, &ramp.log.rows)?;
     let samples = Samples { time: ramp.time, speed_rpm: ramp.speed_rpm, angle: ramp.angle, probes: ramp.probes, rate };
     let run = monitor_plots::Run { label, names: ramp.names, log: ramp.log, samples };
     monitor_plots::draw(&args.out, &run, &orbit_speeds(args), len)?;

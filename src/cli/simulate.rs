@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use rotorbed_core::params::{Parameters, RPM};
 use rotorbed_core::Outputs;
 
+use super::monitoring::{Log, Names};
 use super::{load_parameters, with_big_stack, AnySimulator, CliError, Faults, ModelKind};
 use crate::plot::{line_chart, message_picture, Chart, Series, Style};
 use crate::signal::{
@@ -130,6 +131,21 @@ pub fn record(
     samples: usize,
     sample_rate_hz: f64,
 ) -> Result<Record, CliError> {
+    record_monitored(kind, params, speed_rpm, settle_s, samples, sample_rate_hz, None).map(|(rec, _)| rec)
+}
+
+/// [`record`], with a monitor of `window` revolutions (when given) fed
+/// through the recorded samples (not the settling): its log of the
+/// indicators at each completed revolution and its channels' names.
+pub fn record_monitored(
+    kind: ModelKind,
+    params: Parameters,
+    speed_rpm: f64,
+    settle_s: f64,
+    samples: usize,
+    sample_rate_hz: f64,
+    window: Option<usize>,
+) -> Result<(Record, Option<(Log, Names)>), CliError> {
     let speed = speed_rpm * RPM;
     let mut sim = AnySimulator::new(kind, params)?;
     let dt = 1.0 / sample_rate_hz;
@@ -141,12 +157,25 @@ pub fn record(
     let t0 = settle_samples as f64 * dt;
     let mut rec =
         Record { speed_rpm, sample_rate_hz, time: Vec::with_capacity(samples), outputs: Vec::with_capacity(samples) };
+    let mut monitor = match window {
+        Some(w) => Some(Box::new(sim.monitor(w)?)),
+        None => None,
+    };
+    let mut log = monitor.as_deref().map(Log::new);
     for k in 1..=samples {
-        sim.step(dt, speed).map_err(at)?;
-        rec.time.push(t0 + k as f64 * dt);
+        let t = t0 + k as f64 * dt;
+        match (monitor.as_deref_mut(), log.as_mut()) {
+            (Some(m), Some(log)) => {
+                sim.step_monitored(dt, speed, m).map_err(at)?;
+                log.after_step(t, m);
+            }
+            _ => sim.step(dt, speed).map_err(at)?,
+        }
+        rec.time.push(t);
         rec.outputs.push(sim.outputs());
     }
-    Ok(rec)
+    let monitored = monitor.zip(log).map(|(m, log)| (log, Names::paper().for_monitor(&m)));
+    Ok((rec, monitored))
 }
 
 /// Writes the record as CSV.

@@ -13,13 +13,15 @@ use std::path::PathBuf;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
+use super::monitor_plots::{self, View};
+use super::monitoring::{self, Log, Names, Row};
 use super::report::{
     check_band_threshold, column, order_chart, paper_places, print_bands, signals_of, write_bands, BandSignal,
 };
 use super::rotor_file::{self, Schedule};
 use super::simulate::{
-    check_sample_rate, check_settle, check_speed, faults_label, record, run_parameters, summarise_xy, Summary, Trace,
-    LOCATIONS,
+    check_sample_rate, check_settle, check_speed, faults_label, record_monitored, run_parameters, summarise_xy,
+    Summary, Trace, LOCATIONS,
 };
 use super::CliError;
 use crate::bands::{self, Detection, DEFAULT_THRESHOLD};
@@ -77,7 +79,8 @@ pub struct Args {
     /// `bifurcation.csv`, `bifurcation.png`, `disc2_peaks.png`,
     /// `journal_right_peaks.png`, and the waterfalls `disc2_x_waterfall.png`,
     /// `disc2_y_waterfall.png`, `journal_right_x_waterfall.png`,
-    /// `journal_right_y_waterfall.png`. With `--rotor`: the same for every
+    /// `journal_right_y_waterfall.png`; the monitor's `monitor.csv`,
+    /// `bode.png`, `polar.png` and `centreline.png`. With `--rotor`: the same for every
     /// probe (`{probe}_peaks.png`, `{probe}_x_waterfall.png`, …), each
     /// probe's `{probe}_bifurcation.png`, and every probe in the CSV files.
     #[arg(long)]
@@ -87,6 +90,14 @@ pub struct Args {
     /// looseness; `--params` may set `gravity` and `solver.*` only.
     #[arg(long, value_name = "FILE.toml")]
     pub rotor: Option<PathBuf>,
+    /// Revolutions in the monitor's window (even, 2 to 64): the monitor
+    /// (docs/monitoring.md) is fed through each speed's record and its
+    /// indicators over the record's last full window written, one row a
+    /// speed, to `monitor.csv` and drawn in `bode.png`, `polar.png` and
+    /// `centreline.png`. Each record (but at 0 rpm) must hold this many
+    /// whole revolutions after its first, partial one.
+    #[arg(long, default_value_t = monitoring::DEFAULT_REVOLUTIONS)]
+    pub monitor_revolutions: usize,
 }
 
 /// The speeds of the grid, rpm.
@@ -134,6 +145,55 @@ pub struct Point {
     /// Per rub: the fraction of the samples in contact and the largest
     /// normal force, N.
     pub rubs: Vec<(f64, f64)>,
+    /// The monitor's indicators over the record's last full window (none
+    /// at 0 rpm).
+    pub monitor: Option<Monitored>,
+}
+
+/// The monitor's reading of one speed's record.
+#[derive(Clone, Debug)]
+pub struct Monitored {
+    /// The indicators of the record's last full window.
+    pub row: Row,
+    /// The monitor's channels' names.
+    pub names: Names,
+    /// Each film journal's radial clearance, m.
+    pub clearances: Vec<f64>,
+}
+
+/// The record's last full window of `log` (of the monitor whose channels
+/// are `names`) at `rpm`: none at 0 rpm, an error naming the options when
+/// the record completed no full window.
+fn last_window(log: Log, names: Names, rpm: f64) -> Result<Option<Monitored>, CliError> {
+    if rpm == 0.0 {
+        return Ok(None);
+    }
+    match log.full().last() {
+        Some(row) => Ok(Some(Monitored { row: row.clone(), names, clearances: log.clearances.clone() })),
+        None => Err(short_record(rpm, log.rows.len() as f64, log.window)),
+    }
+}
+
+/// The error of a record at `rpm` of `revolutions` too few for a monitor
+/// window of `window`.
+fn short_record(rpm: f64, revolutions: f64, window: usize) -> CliError {
+    format!(
+        "at {rpm} rpm the record holds {revolutions:.1} revolutions, too few for a full monitor window of {window} after its first, partial one: lengthen --record or choose a smaller --monitor-revolutions"
+    )
+}
+
+/// Refuses a grid with a speed (but 0 rpm) whose record of about
+/// `record_s` cannot hold a monitor window of `window` revolutions after
+/// its first, partial one.
+pub fn check_window(speeds: &[f64], record_s: f64, rate: f64, window: usize) -> Result<(), CliError> {
+    monitoring::check_revolutions(window)?;
+    for &rpm in speeds.iter().filter(|&&r| r != 0.0) {
+        let revolutions = record_samples(record_s, rpm, rate) as f64 / rate * rpm.abs() / 60.0;
+        if revolutions + 1e-6 < (window + 1) as f64 {
+            return Err(short_record(rpm, revolutions, window));
+        }
+    }
+    Ok(())
 }
 
 /// Resamples a spectrum (bins `df` apart) onto `grid` by taking, for each
@@ -176,6 +236,8 @@ pub struct Measured {
     /// Each rub's fraction of the samples in contact and largest normal
     /// force, N.
     pub rubs: Vec<(f64, f64)>,
+    /// The monitor's reading of the record.
+    pub monitor: Option<Monitored>,
 }
 
 /// What a sweep writes and prints besides what every sweep does.
@@ -201,11 +263,12 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     }
     check_sample_rate(args.sample_rate)?;
     check_band_threshold(args.band_threshold)?;
-    let (settle, rec_s, rate) = (args.settle, args.record, args.sample_rate);
+    let (settle, rec_s, rate, window) = (args.settle, args.record, args.sample_rate, args.monitor_revolutions);
     if let Some(path) = &args.rotor {
         if args.bands_at.is_some() {
             return Err("--bands-at names a signal of the built-in paper rotor; with --rotor the bands of every probe's y are printed".into());
         }
+        check_window(&speeds, rec_s, rate, window)?;
         // The file read and reduced once, before any work.
         let run = rotor_file::load(&args.run, path)?;
         std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
@@ -226,9 +289,16 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             let dt = 1.0 / rate;
             let settle = (settle * rate).round() as usize;
             let samples = record_samples(rec_s, rpm, rate);
+            let at = |e: CliError| format!("at {rpm} rpm: {e}");
+            // The monitor starts after the settling: its samples are the record's.
+            let settling = Schedule { dt, settle, settle_rpm: rpm, samples: 0, t0: 0.0, speed_rpm: |_| rpm };
+            rotor_file::record(&mut sim, &settling).map_err(at)?;
+            let mut monitor = Box::new(sim.monitor(window)?);
+            let mut log = Log::new(&monitor);
+            let names = run.monitor_names().for_monitor(&monitor);
             let schedule =
-                Schedule { dt, settle, settle_rpm: rpm, samples, t0: settle as f64 * dt, speed_rpm: |_| rpm };
-            let rec = rotor_file::record(&mut sim, &schedule).map_err(|e| format!("at {rpm} rpm: {e}"))?;
+                Schedule { dt, settle: 0, settle_rpm: rpm, samples, t0: settle as f64 * dt, speed_rpm: |_| rpm };
+            let rec = rotor_file::record_monitored(&mut sim, &schedule, Some((&mut monitor, &mut log))).map_err(at)?;
             let rubs = rec
                 .rub_contact
                 .iter()
@@ -238,12 +308,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                     (touching, f.iter().fold(0.0_f64, |a, &b| a.max(b)))
                 })
                 .collect();
-            Ok(Measured { time: rec.time, angle: rec.angle, xy: rec.probes, rubs })
+            let monitor = last_window(log, names, rpm)?;
+            Ok(Measured { time: rec.time, angle: rec.angle, xy: rec.probes, rubs, monitor })
         };
         return sweep(args, &speeds, &report, measure);
     }
     // Parameters checked once up front, so a bad file fails before any work.
     let base = run_parameters(args.run.params.as_deref(), args.run.faults, speeds[0])?;
+    check_window(&speeds, rec_s, rate, window)?;
     std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
     let signal = args.bands_at.unwrap_or(BandSignal::JournalRightY);
     let report = Report {
@@ -259,9 +331,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let measure = |rpm: f64| -> Result<Measured, CliError> {
         let mut p = base;
         p.initial_speed = rpm * rotorbed_core::params::RPM;
-        let rec = record(kind, p, rpm, settle, record_samples(rec_s, rpm, rate), rate)?;
+        let samples = record_samples(rec_s, rpm, rate);
+        let (rec, monitored) = record_monitored(kind, p, rpm, settle, samples, rate, Some(window))?;
+        let monitor = match monitored {
+            Some((log, names)) => last_window(log, names, rpm)?,
+            None => None,
+        };
         let xy = LOCATIONS.iter().map(|l| [rec.column(l.x), rec.column(l.y)]).collect();
-        Ok(Measured { angle: rec.column(|o| o.rotor_angle), time: rec.time, xy, rubs: Vec::new() })
+        Ok(Measured { angle: rec.column(|o| o.rotor_angle), time: rec.time, xy, rubs: Vec::new(), monitor })
     };
     sweep(args, &speeds, &report, measure)
 }
@@ -309,6 +386,7 @@ fn sweep(
                     detections: Vec::new(),
                     poincare: Vec::new(),
                     rubs: m.rubs.clone(),
+                    monitor: m.monitor.clone(),
                 };
                 for [x, y] in &m.xy {
                     let (summary, pts) = summarise_xy(&trace, x, y);
@@ -401,6 +479,7 @@ fn sweep(
     for (place, file) in &report.bifurcation {
         bifurcation_chart(&args.out.join(file), &places[*place].1, label, &points, *place)?;
     }
+    let monitored = monitor_view(&args.out, args.monitor_revolutions, label, &points)?;
     say!(
         "swept {} speeds ({} to {} rpm) in {wall:.1} s of wall time on {} threads: settle {} s, record ~{} s each at {} Hz",
         speeds.len(),
@@ -430,11 +509,32 @@ fn sweep(
         print_bands(&signals[s].1, args.band_threshold, &grid, &column(&detections, s));
     }
     say!(
-        "\nwrote {}, bands.csv, components.csv, bifurcation.csv and the pictures to {}",
+        "monitor: {monitored} speeds' last full window of {} revolutions to monitor.csv; bode.png, polar.png, centreline.png",
+        args.monitor_revolutions
+    );
+    say!(
+        "\nwrote {}, bands.csv, components.csv, bifurcation.csv, monitor.csv and the pictures to {}",
         csv.display(),
         args.out.display()
     );
     Ok(())
+}
+
+/// `monitor.csv` (one row a speed, in the grid's order), and `bode.png`,
+/// `polar.png` and `centreline.png` from those rows in rising speed; the
+/// number of rows.
+fn monitor_view(dir: &std::path::Path, window: usize, label: &str, points: &[Point]) -> Result<usize, CliError> {
+    let read: Vec<&Monitored> = points.iter().filter_map(|p| p.monitor.as_ref()).collect();
+    let Some(first) = read.first() else {
+        return Err("no speed of the grid but 0 rpm: the monitor has nothing to show".into());
+    };
+    let rows: Vec<Row> = read.iter().map(|m| m.row.clone()).collect();
+    monitoring::write_csv(dir, &first.names, &rows)?;
+    let mut by_speed: Vec<&Row> = rows.iter().collect();
+    by_speed.sort_by(|a, b| a.indicators.speed.total_cmp(&b.indicators.speed));
+    let view = View { label, names: &first.names, window, clearances: &first.clearances };
+    monitor_plots::draw_monitor(dir, &view, &by_speed)?;
+    Ok(rows.len())
 }
 
 /// The bifurcation diagram of place `place` (`name` for people): its
