@@ -95,8 +95,6 @@ fn sweep_writes_the_waterfalls_and_the_peaks() {
         "0.5",
         "--record",
         "1",
-        "--monitor-revolutions",
-        "4",
         "--faults",
         "none",
         "--out",
@@ -680,7 +678,7 @@ fn sweep_and_runup_run_a_rotor_file() {
     let probes = ["impeller", "bearing_drive", "bearing_pump"];
     let dir = scratch("sweep-overhung");
     let line =
-        "sweep --rotor rotors/overhung.toml --from-rpm 1500 --to-rpm 3000 --step-rpm 1500 --settle 0.3 --record 0.3 --monitor-revolutions 4";
+        "sweep --rotor rotors/overhung.toml --from-rpm 1500 --to-rpm 3000 --step-rpm 1500 --settle 0.3 --record 0.3";
     let out = succeeds_into(&dir, line);
     // The monitor: one row a speed, the probes' columns, its pictures.
     let (monitor_header, monitor_rows) = read_csv(&dir.join("monitor.csv"));

@@ -103,16 +103,23 @@ fn the_sweep_monitor_reads_the_offline_1x_at_each_speed() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A speed whose record is shorter than the window gets the largest even
+/// window it holds (said on stderr, and in the row's
+/// `window_revolutions`): 0.5 s holds 5 revolutions at 600 rpm (a window
+/// of 4 after the first, partial one) and 10 at 1200 rpm (the 8 asked).
 #[test]
-fn a_record_shorter_than_the_window_is_refused_by_name() {
+fn a_record_shorter_than_the_window_gets_the_window_it_holds() {
     let dir = std::env::temp_dir().join(format!("rotorbed-sweep-short-{}", std::process::id()));
     let out = Command::new(env!("CARGO_BIN_EXE_rotorbed"))
         .args(["sweep", "--from-rpm", "600", "--to-rpm", "1200", "--step-rpm", "600", "--record", "0.5"])
         .args(["--faults", "none", "--out", dir.to_str().unwrap()])
         .output()
         .unwrap();
-    assert!(!out.status.success());
     let e = String::from_utf8_lossy(&out.stderr);
-    assert!(e.contains("600 rpm") && e.contains("--record") && e.contains("--monitor-revolutions"), "{e}");
+    assert!(out.status.success(), "{e}");
+    assert!(e.contains("600 rpm") && e.contains("a monitor window of 4, not 8"), "{e}");
+    let (header, rows) = csv(&dir.join("monitor.csv"));
+    let w = header.iter().position(|h| h == "window_revolutions").unwrap();
+    assert_eq!(rows.iter().map(|r| r[w]).collect::<Vec<_>>(), [4.0, 8.0]);
     let _ = std::fs::remove_dir_all(&dir);
 }

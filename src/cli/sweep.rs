@@ -162,38 +162,36 @@ pub struct Monitored {
 }
 
 /// The record's last full window of `log` (of the monitor whose channels
-/// are `names`) at `rpm`: none at 0 rpm, an error naming the options when
-/// the record completed no full window.
-fn last_window(log: Log, names: Names, rpm: f64) -> Result<Option<Monitored>, CliError> {
+/// are `names`); none when the record completed none (a speed whose
+/// window does not fit its record: [`window_at`]).
+fn last_window(log: Log, names: Names) -> Option<Monitored> {
+    let row = log.full().last()?.clone();
+    Some(Monitored { row, names, clearances: log.clearances.clone() })
+}
+
+/// The monitor window at `rpm` for a record of about `record_s` s: the
+/// asked `window`, or at a speed whose record holds fewer revolutions
+/// after its first, partial one the largest even window that fits (said on
+/// stderr); none at 0 rpm or when not even 2 revolutions fit.
+pub fn window_at(rpm: f64, record_s: f64, rate: f64, window: usize) -> Option<usize> {
     if rpm == 0.0 {
-        return Ok(None);
+        return None;
     }
-    match log.full().last() {
-        Some(row) => Ok(Some(Monitored { row: row.clone(), names, clearances: log.clearances.clone() })),
-        None => Err(short_record(rpm, log.rows.len() as f64, log.window)),
-    }
-}
-
-/// The error of a record at `rpm` of `revolutions` too few for a monitor
-/// window of `window`.
-fn short_record(rpm: f64, revolutions: f64, window: usize) -> CliError {
-    format!(
-        "at {rpm} rpm the record holds {revolutions:.1} revolutions, too few for a full monitor window of {window} after its first, partial one: lengthen --record or choose a smaller --monitor-revolutions"
-    )
-}
-
-/// Refuses a grid with a speed (but 0 rpm) whose record of about
-/// `record_s` cannot hold a monitor window of `window` revolutions after
-/// its first, partial one.
-pub fn check_window(speeds: &[f64], record_s: f64, rate: f64, window: usize) -> Result<(), CliError> {
-    monitoring::check_revolutions(window)?;
-    for &rpm in speeds.iter().filter(|&&r| r != 0.0) {
-        let revolutions = record_samples(record_s, rpm, rate) as f64 / rate * rpm.abs() / 60.0;
-        if revolutions + 1e-6 < (window + 1) as f64 {
-            return Err(short_record(rpm, revolutions, window));
+    let revolutions = record_samples(record_s, rpm, rate) as f64 / rate * rpm.abs() / 60.0;
+    let fits = ((revolutions - 1.0 - 1e-6).floor().max(0.0) as usize) / 2 * 2;
+    let w = window.min(fits);
+    if w < window {
+        if w >= 2 {
+            eprintln!(
+                "at {rpm} rpm the record holds {revolutions:.1} revolutions: a monitor window of {w}, not {window}"
+            );
+        } else {
+            eprintln!(
+                "at {rpm} rpm the record holds {revolutions:.1} revolutions: no monitor window (lengthen --record)"
+            );
         }
     }
-    Ok(())
+    (w >= 2).then_some(w)
 }
 
 /// Resamples a spectrum (bins `df` apart) onto `grid` by taking, for each
@@ -268,7 +266,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         if args.bands_at.is_some() {
             return Err("--bands-at names a signal of the built-in paper rotor; with --rotor the bands of every probe's y are printed".into());
         }
-        check_window(&speeds, rec_s, rate, window)?;
+        monitoring::check_revolutions(window)?;
         // The file read and reduced once, before any work.
         let run = rotor_file::load(&args.run, path)?;
         std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
@@ -293,7 +291,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             // The monitor starts after the settling: its samples are the record's.
             let settling = Schedule { dt, settle, settle_rpm: rpm, samples: 0, t0: 0.0, speed_rpm: |_| rpm };
             rotor_file::record(&mut sim, &settling).map_err(at)?;
-            let mut monitor = Box::new(sim.monitor(window)?);
+            let this = window_at(rpm, rec_s, rate, window);
+            let mut monitor = Box::new(sim.monitor(this.unwrap_or(2))?);
             let mut log = Log::new(&monitor);
             let names = run.monitor_names().for_monitor(&monitor);
             let schedule =
@@ -308,14 +307,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                     (touching, f.iter().fold(0.0_f64, |a, &b| a.max(b)))
                 })
                 .collect();
-            let monitor = last_window(log, names, rpm)?;
+            let monitor = this.and_then(|_| last_window(log, names));
             Ok(Measured { time: rec.time, angle: rec.angle, xy: rec.probes, rubs, monitor })
         };
         return sweep(args, &speeds, &report, measure);
     }
     // Parameters checked once up front, so a bad file fails before any work.
     let base = run_parameters(args.run.params.as_deref(), args.run.faults, speeds[0])?;
-    check_window(&speeds, rec_s, rate, window)?;
+    monitoring::check_revolutions(window)?;
     std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
     let signal = args.bands_at.unwrap_or(BandSignal::JournalRightY);
     let report = Report {
@@ -332,11 +331,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         let mut p = base;
         p.initial_speed = rpm * rotorbed_core::params::RPM;
         let samples = record_samples(rec_s, rpm, rate);
-        let (rec, monitored) = record_monitored(kind, p, rpm, settle, samples, rate, Some(window))?;
-        let monitor = match monitored {
-            Some((log, names)) => last_window(log, names, rpm)?,
-            None => None,
-        };
+        let this = window_at(rpm, rec_s, rate, window);
+        let (rec, monitored) = record_monitored(kind, p, rpm, settle, samples, rate, this)?;
+        let monitor = monitored.and_then(|(log, names)| last_window(log, names));
         let xy = LOCATIONS.iter().map(|l| [rec.column(l.x), rec.column(l.y)]).collect();
         Ok(Measured { angle: rec.column(|o| o.rotor_angle), time: rec.time, xy, rubs: Vec::new(), monitor })
     };
