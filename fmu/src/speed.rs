@@ -6,6 +6,7 @@
 //! fails, or ends with an output that is not finite, leaves the simulator
 //! as it was.
 
+use rotorbed_core::monitor::Monitor;
 use rotorbed_core::{Simulator, StepError};
 
 use crate::model::{Kind, Model, StepFailure, Variable};
@@ -66,4 +67,23 @@ pub fn speed_step<const N: usize, const H: usize, const NL: usize>(
             })
         }
     }
+}
+
+/// [`speed_step`] with `monitor` sampling every internal step
+/// (`Simulator::step_from_monitored`); on a failure the monitor too is as
+/// it was.
+pub fn monitored_speed_step<const N: usize, const H: usize, const NL: usize, const C: usize, const R: usize>(
+    sim: &mut Simulator<N, H, NL>,
+    monitor: &mut Monitor<C, R>,
+    h: f64,
+    speed: f64,
+    rate: f64,
+    finite: impl Fn(&Simulator<N, H, NL>) -> bool,
+) -> Result<(), StepFailure> {
+    let before = Box::new(monitor.clone());
+    let result = speed_step(sim, h, speed, rate, finite, |s, h, a, b| s.step_from_monitored(h, a, b, monitor));
+    if result.is_err() {
+        *monitor = *before;
+    }
+    result
 }

@@ -29,7 +29,7 @@ use rotorbed_core::{GeneralSimulator, Readings, RotorModel, State};
 use crate::model::{DisplayUnit, Experiment, Kind, Model, ModelInfo, ReferenceExperiment, StepFailure, Variable};
 use crate::monitor::{self, MonitorParameters, MonitorReadings, Names, RotorMonitor};
 pub use crate::speed::Inputs;
-use crate::speed::{speed_input, speed_step};
+use crate::speed::{monitored_speed_step, speed_input};
 
 /// The image's file in the FMU's `resources/`.
 pub const IMAGE_FILE: &str = "model.img";
@@ -352,14 +352,7 @@ impl Model for RotorFile {
             let r = sim.readings();
             r.probes.iter().flatten().chain(&r.rub_force).all(|x| x.is_finite()) && sim.state().drive_torque.is_finite()
         };
-        let before = self.monitor.clone();
-        let monitor = &mut self.monitor;
-        let result = speed_step(&mut self.sim, h, inputs.speed, rates.speed, finite, |sim, h, a, b| {
-            sim.step_from_monitored(h, a, b, monitor)
-        });
-        if result.is_err() {
-            self.monitor = before;
-        }
+        let result = monitored_speed_step(&mut self.sim, &mut self.monitor, h, inputs.speed, rates.speed, finite);
         self.read(false);
         result
     }

@@ -16,7 +16,7 @@ use rotorbed_core::{Outputs, Parameters, Simulator, State};
 use crate::model::{DisplayUnit, Experiment, Kind, Model, ModelInfo, ReferenceExperiment, StepFailure, Variable};
 use crate::monitor::{self, MonitorParameters, MonitorReadings, Names, RotorMonitor};
 pub use crate::speed::Inputs;
-use crate::speed::{speed_input, speed_step};
+use crate::speed::{monitored_speed_step, speed_input};
 
 /// Value reference of the input `speed`, rad/s.
 pub const VR_SPEED: u32 = 1;
@@ -246,14 +246,7 @@ impl Model for Rotorbed {
     /// angular acceleration is `rates.speed` over the step (0: held).
     fn step(&mut self, h: f64, inputs: &Inputs, rates: &Inputs) -> Result<(), StepFailure> {
         let finite = |sim: &Simulator| sim.outputs().values().iter().all(|x| x.is_finite());
-        let before = self.monitor.clone();
-        let monitor = &mut self.monitor;
-        let result = speed_step(&mut self.sim, h, inputs.speed, rates.speed, finite, |sim, h, a, b| {
-            sim.step_from_monitored(h, a, b, monitor)
-        });
-        if result.is_err() {
-            self.monitor = before;
-        }
+        let result = monitored_speed_step(&mut self.sim, &mut self.monitor, h, inputs.speed, rates.speed, finite);
         self.read(false);
         result
     }
