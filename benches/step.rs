@@ -3,6 +3,10 @@
 //! Newmark–Newton step) in the same run, so that their ratio is measured on
 //! one machine at one time: `cargo bench --bench step`.
 //!
+//! Each `step/…` case also has `monitored`: the simulator's step with the
+//! monitor (`rotorbed_core::monitor`, a window of 8 revolutions) sampling
+//! it, so that the monitor's cost is the ratio to `lean` in one run.
+//!
 //! * `step/8000rpm_steady`: constant speed; after the start-up the disc
 //!   stays clear of the casing.
 //! * `step/3000rpm_rubbing`: constant speed with disc 2 on the (compliant)
@@ -31,6 +35,8 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use rotorbed::core_model::{core_model, exact_core_model};
 use rotorbed::full::{self, FullSimulator};
 use rotorbed::rotor::Rotor;
+use rotorbed_core::layout::MAX_PROBES;
+use rotorbed_core::monitor::{AlarmSettings, Monitor};
 use rotorbed_core::params::RPM;
 use rotorbed_core::{cases, Parameters, Reference, Simulator};
 
@@ -55,6 +61,16 @@ fn both(c: &mut Criterion, name: &str, start: &Simulator, ramp: bool) {
         b.iter(|| {
             k += 1;
             sim.step(black_box(h), speed_of(w0, ramp, k)).unwrap()
+        })
+    });
+    // The simulator's step with the monitor sampling it (8 revolutions,
+    // the firmware's window).
+    let (mut sim, mut k) = (start.clone(), 0);
+    let mut monitor: Monitor<MAX_PROBES, 8> = sim.monitor(8, AlarmSettings::default()).unwrap();
+    group.bench_function("monitored", |b| {
+        b.iter(|| {
+            k += 1;
+            sim.step_monitored(black_box(h), speed_of(w0, ramp, k), &mut monitor).unwrap()
         })
     });
     let (mut sim, mut k) = (start.clone(), 0);
