@@ -266,16 +266,10 @@ impl AnySimulator {
     /// [`Simulator::monitor`] over `window` revolutions, with the run's
     /// alarms ([`monitoring::settings`]).
     pub fn monitor(&self, window: usize) -> Result<monitoring::RunMonitor, CliError> {
-        let channels = match self {
-            AnySimulator::Reduced(s) => s.channels(),
-            AnySimulator::Full(s) => s.channels(),
-        };
-        let settings = monitoring::settings(&channels.clearances);
         match self {
-            AnySimulator::Reduced(s) => s.monitor(window, settings),
-            AnySimulator::Full(s) => s.monitor(window, settings),
+            AnySimulator::Reduced(s) => monitoring::monitor_of(s, window),
+            AnySimulator::Full(s) => monitoring::monitor_of(s, window),
         }
-        .map_err(|e| format!("--monitor-revolutions: {e}"))
     }
 
     /// [`Simulator::step_monitored`].

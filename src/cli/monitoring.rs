@@ -39,6 +39,15 @@ pub fn settings(clearances: &[f64]) -> AlarmSettings {
     AlarmSettings { direct: DirectLevels::Iso { diametral_clearance: 2.0 * c }, ..AlarmSettings::default() }
 }
 
+/// A monitor of `sim` over `window` revolutions with the run's alarms
+/// ([`settings`]), whichever simulator the run steps.
+pub fn monitor_of<const N: usize, const H: usize, const NL: usize>(
+    sim: &rotorbed_core::Simulator<N, H, NL>,
+    window: usize,
+) -> Result<RunMonitor, CliError> {
+    sim.monitor(window, settings(&sim.channels().clearances)).map_err(|e| format!("--monitor-revolutions: {e}"))
+}
+
 /// The names of what the monitor watches, in its channels' order: each
 /// as (CSV stem, name for people).
 #[derive(Clone, Debug, Default)]

@@ -145,16 +145,10 @@ impl RotorSimulator {
     /// [`Simulator::monitor`] over `window` revolutions, with the run's
     /// alarms ([`monitoring::settings`]).
     pub fn monitor(&self, window: usize) -> Result<RunMonitor, CliError> {
-        let channels = match self {
-            RotorSimulator::Exact(s) => s.channels(),
-            RotorSimulator::Padded(s) => s.channels(),
-        };
-        let settings = monitoring::settings(&channels.clearances);
         match self {
-            RotorSimulator::Exact(s) => s.monitor(window, settings),
-            RotorSimulator::Padded(s) => s.monitor(window, settings),
+            RotorSimulator::Exact(s) => monitoring::monitor_of(s, window),
+            RotorSimulator::Padded(s) => monitoring::monitor_of(s, window),
         }
-        .map_err(|e| format!("--monitor-revolutions: {e}"))
     }
 
     /// [`Simulator::step_monitored`].

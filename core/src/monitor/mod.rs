@@ -192,38 +192,44 @@ struct Record<T, const C: usize> {
     lift: [T; MAX_PEDESTALS],
 }
 
-impl<const C: usize> Record<f32, C> {
-    /// An empty revolution's, narrowed.
+/// The precisions a record is kept in: its zero and its infinity (the
+/// extremes of a revolution with no sample yet).
+trait Precision: Copy {
+    const ZERO: Self;
+    const INFINITY: Self;
+    const NEG_INFINITY: Self;
+}
+
+impl Precision for f32 {
+    const ZERO: Self = 0.0;
+    const INFINITY: Self = f32::INFINITY;
+    const NEG_INFINITY: Self = f32::NEG_INFINITY;
+}
+
+impl Precision for f64 {
+    const ZERO: Self = 0.0;
+    const INFINITY: Self = f64::INFINITY;
+    const NEG_INFINITY: Self = f64::NEG_INFINITY;
+}
+
+impl<T: Precision, const C: usize> Record<T, C> {
+    /// An empty revolution's.
     const EMPTY: Self = Self {
         duration: 0.0,
         probes: [ProbeSums {
-            terms: [[0.0; TERMS]; 2],
-            max: [f32::NEG_INFINITY; 2],
-            min: [f32::INFINITY; 2],
-            smax: 0.0,
+            terms: [[T::ZERO; TERMS]; 2],
+            max: [T::NEG_INFINITY; 2],
+            min: [T::INFINITY; 2],
+            smax: T::ZERO,
         }; C],
-        journals: [[0.0; 2]; MAX_BEARINGS],
-        contact: [0.0; MAX_RUBS],
+        journals: [[T::ZERO; 2]; MAX_BEARINGS],
+        contact: [T::ZERO; MAX_RUBS],
         impacts: [0; MAX_RUBS],
-        lift: [0.0; MAX_PEDESTALS],
+        lift: [T::ZERO; MAX_PEDESTALS],
     };
 }
 
 impl<const C: usize> Record<f64, C> {
-    const EMPTY: Self = Self {
-        duration: 0.0,
-        probes: [ProbeSums {
-            terms: [[0.0; TERMS]; 2],
-            max: [f64::NEG_INFINITY; 2],
-            min: [f64::INFINITY; 2],
-            smax: 0.0,
-        }; C],
-        journals: [[0.0; 2]; MAX_BEARINGS],
-        contact: [0.0; MAX_RUBS],
-        impacts: [0; MAX_RUBS],
-        lift: [0.0; MAX_PEDESTALS],
-    };
-
     /// Kept in single precision (relative rounding `6e-8`: a ring of `R`
     /// revolutions of every probe fits a microcontroller's RAM), written
     /// into `out` field by field, each field of these left empty as it goes
