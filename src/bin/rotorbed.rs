@@ -1,7 +1,7 @@
 //! `rotorbed`: the faulted-rotor test bed from the shell.
 
 use clap::{Parser, Subcommand};
-use rotorbed::cli::{campbell, export_ross, fmu, import_ross, modes, rotor, runup, simulate, sweep, validate};
+use rotorbed::cli::{campbell, export_ross, fit, fmu, import_ross, modes, rotor, runup, simulate, sweep, validate};
 
 /// A dual-disc flexible rotor on two short journal bearings, with pedestal
 /// looseness and disc-casing rub: natural frequencies, Campbell diagram,
@@ -42,6 +42,10 @@ enum Command {
     /// Writes a rotor as ROSS saves one, for ROSS's Rotor.load (films as
     /// linear coefficients linearised over a speed table).
     ExportRoss(export_ross::Args),
+    /// Fits the rotor's unknowns (bounds in the observations file) to
+    /// observed features and measured records: best values, residuals,
+    /// sensitivity, the fitted file.
+    Fit(fit::Args),
 }
 
 fn main() {
@@ -57,6 +61,7 @@ fn main() {
         Command::Fmu(a) => fmu::run(a),
         Command::ImportRoss(a) => import_ross::run(a),
         Command::ExportRoss(a) => export_ross::run(a),
+        Command::Fit(a) => fit::run(a),
     };
     if let Err(e) = result {
         eprintln!("rotorbed: {e}");

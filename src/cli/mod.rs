@@ -10,6 +10,7 @@ macro_rules! say {
 
 pub mod campbell;
 pub mod export_ross;
+pub mod fit;
 pub mod fmu;
 pub mod import_ross;
 pub mod modes;

@@ -6,7 +6,7 @@
 use std::io::Write;
 use std::path::Path;
 
-use rotorbed_core::params::RPM;
+use rotorbed_core::params::{Parameters, RPM};
 use rotorbed_core::reduced::{N_DOF, N_NONLINEAR, N_PAIRS};
 use rotorbed_core::{Readings, Simulator};
 
@@ -55,8 +55,15 @@ pub fn load(run: &RunOptions, path: &Path) -> Result<RotorRun, CliError> {
             "--rotor runs the rotor's reduced model; its full-order simulator is not part of this command".into()
         );
     }
-    let mut rotor = Rotor::from_file(path).map_err(|e| e.to_string())?;
-    if let Some(f) = run.faults {
+    let rotor = Rotor::from_file(path).map_err(|e| e.to_string())?;
+    prepare(rotor, run.faults, super::rotor_run_parameters(run.params.as_deref())?)
+}
+
+/// [`load`] of a rotor already read, with the run's parameters `params`
+/// (gravity, solver) and `faults` switching its rubs and looseness off
+/// where the choice leaves them out.
+pub fn prepare(mut rotor: Rotor, faults: Option<Faults>, params: Parameters) -> Result<RotorRun, CliError> {
+    if let Some(f) = faults {
         let (loose, rub) = match f {
             Faults::None => (false, false),
             Faults::Looseness => (true, false),
@@ -66,7 +73,6 @@ pub fn load(run: &RunOptions, path: &Path) -> Result<RotorRun, CliError> {
         rotor.rubs.iter_mut().for_each(|r| r.enabled &= rub);
         rotor.pedestals.iter_mut().filter_map(|p| p.looseness.as_mut()).for_each(|l| l.enabled &= loose);
     }
-    let params = super::rotor_run_parameters(run.params.as_deref())?;
     let model = match exact_core_model::<N_PAIRS>(&rotor, &params, (3, 1)) {
         Ok(m) => Model::Exact(m),
         Err(_) => Model::Padded(core_model(&rotor, &params)?),

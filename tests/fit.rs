@@ -1,0 +1,371 @@
+//! `rotorbed fit` recovers what made its observations: features and a
+//! run-up record computed by rotorbed from known values, noise added, are
+//! fitted back from the bounds; two parameters the observations see only
+//! together are reported as such; bad observation files are refused by
+//! name.
+
+use std::path::Path;
+use std::process::Command;
+
+use rotorbed::cli::fit::observations::Observations;
+use rotorbed::cli::fit::subject::Subject;
+use rotorbed::cli::fit::{features, fit, Fitted};
+
+/// Standard normal deviates from a fixed seed (a linear congruential
+/// generator through Box–Muller): the same noise on every run.
+struct Noise(u64);
+
+impl Noise {
+    fn uniform(&mut self) -> f64 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+
+    fn normal(&mut self) -> f64 {
+        let (u, v) = (self.uniform(), self.uniform());
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    }
+}
+
+/// Sets each feature's observed value to the model's at `truth` plus
+/// `relative × value` times a standard normal deviate, with that as its
+/// tolerance.
+fn observe(subject: &Subject, obs: &mut Observations, truth: &[f64], relative: f64, noise: &mut Noise) {
+    let names: Vec<String> = obs.free.iter().map(|f| f.name.clone()).collect();
+    let model = subject.model(&names, truth).unwrap();
+    let runs = features::steady_runs(&obs.features);
+    let traces = features::steady_traces(&model, &runs);
+    for f in &mut obs.features {
+        let v = features::value(&model, f, &runs, &traces).unwrap();
+        f.tolerance = relative * v.abs();
+        f.value = v + f.tolerance * noise.normal();
+    }
+}
+
+/// Each fitted value within `relative` of the truth and within three of
+/// its standard errors.
+fn assert_recovered(fitted: &Fitted, truth: &[f64], relative: f64) {
+    for (j, name) in fitted.problem.names().iter().enumerate() {
+        let (got, want) = (fitted.best[j], truth[j]);
+        let se = fitted.sensitivity.standard_errors[j].unwrap_or_else(|| panic!("{name} not determined"));
+        assert!((got - want).abs() <= relative * want.abs(), "{name}: fitted {got:e}, truth {want:e}");
+        assert!((got - want).abs() <= 3.0 * se, "{name}: fitted {got:e}, truth {want:e}, standard error {se:e}");
+    }
+}
+
+#[test]
+fn features_of_known_values_with_noise_are_fitted_back() {
+    let text = r#"
+        [[free]]
+        name = "bearing.viscosity"
+        lower = 0.02
+        upper = 0.08
+        scale = "log"
+        [[free]]
+        name = "bearing.clearance"
+        lower = 2e-4
+        upper = 4e-4
+        [[free]]
+        name = "unbalance"
+        lower = 5e-5
+        upper = 5e-4
+        scale = "log"
+
+        [[feature]]
+        kind = "natural_frequency"
+        speed_rpm = 3000
+        value = 1
+        [[feature]]
+        kind = "natural_frequency"
+        speed_rpm = 3000
+        mode = 1
+        value = 1
+        [[feature]]
+        kind = "critical_speed"
+        mode = 1
+        value = 3000
+        [[feature]]
+        kind = "amplitude"
+        speed_rpm = 1200
+        channel = "disc2_y_m"
+        faults = "none"
+        settle = 1.0
+        record = 0.5
+        value = 1
+        [[feature]]
+        kind = "amplitude"
+        speed_rpm = 1800
+        channel = "disc2_x_m"
+        faults = "none"
+        settle = 1.0
+        record = 0.5
+        value = 1
+
+        [search]
+        particles = 12
+        iterations = 8
+        local_iterations = 90
+    "#;
+    let subject = Subject::paper(None).unwrap();
+    let mut obs = Observations::from_toml(text, Path::new(".")).unwrap();
+    let truth = [0.052, 2.6e-4, 2.3e-4];
+    observe(&subject, &mut obs, &truth, 0.002, &mut Noise(7));
+    let fitted = fit(subject, obs, None).unwrap();
+    assert_recovered(&fitted, &truth, 0.03);
+    assert!(fitted.sensitivity.undetermined.is_empty() && fitted.sensitivity.confounded.is_empty());
+    // The residuals at the optimum are of the noise's size, not the bounds'.
+    for part in &fitted.parts {
+        assert!(part.residuals[0].abs() < 4.0, "{}: residual {}", part.label, part.residuals[0]);
+    }
+}
+
+#[test]
+fn a_rotor_files_element_field_is_fitted_back() {
+    let text = r#"
+        [[free]]
+        name = "journal_right.viscosity"
+        lower = 0.01
+        upper = 0.1
+        scale = "log"
+        [[feature]]
+        kind = "natural_frequency"
+        speed_rpm = 3000
+        value = 1
+        [[feature]]
+        kind = "natural_frequency"
+        speed_rpm = 3000
+        mode = 1
+        value = 1
+        [search]
+        particles = 6
+        iterations = 4
+        local_iterations = 30
+    "#;
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("rotors/paper.toml");
+    let subject = Subject::rotor(&path, None).unwrap();
+    let mut obs = Observations::from_toml(text, Path::new(".")).unwrap();
+    let truth = [0.065];
+    observe(&subject, &mut obs, &truth, 0.001, &mut Noise(11));
+    let fitted = fit(subject, obs, None).unwrap();
+    assert_recovered(&fitted, &truth, 0.02);
+}
+
+#[test]
+fn viscosity_and_bearing_length_which_act_only_as_their_product_are_reported_inseparable() {
+    // The short-bearing force of eqs. (10)-(12) scales as σ ∝ η L³ (the
+    // diameter fixed): natural frequencies and critical speeds see η L³
+    // only, never η and L apart.
+    let text = r#"
+        [[free]]
+        name = "bearing.viscosity"
+        lower = 0.02
+        upper = 0.08
+        scale = "log"
+        [[free]]
+        name = "bearing.length"
+        lower = 0.008
+        upper = 0.0125
+        scale = "log"
+        [[feature]]
+        kind = "natural_frequency"
+        speed_rpm = 3000
+        value = 1
+        [[feature]]
+        kind = "natural_frequency"
+        speed_rpm = 3000
+        mode = 1
+        value = 1
+        [[feature]]
+        kind = "natural_frequency"
+        speed_rpm = 5000
+        value = 1
+        [search]
+        particles = 8
+        iterations = 5
+        local_iterations = 40
+    "#;
+    let subject = Subject::paper(None).unwrap();
+    let mut obs = Observations::from_toml(text, Path::new(".")).unwrap();
+    let truth = [0.05, 0.0105];
+    observe(&subject, &mut obs, &truth, 0.0, &mut Noise(1));
+    for f in &mut obs.features {
+        f.tolerance = 1e-3 * f.value;
+    }
+    let fitted = fit(subject, obs, None).unwrap();
+    let s = &fitted.sensitivity;
+    let names = ["bearing.viscosity", "bearing.length"];
+    assert!(
+        s.undetermined.iter().any(|(_, m)| names.iter().all(|n| m.iter().any(|(name, _)| name == n))),
+        "no undetermined direction of both: {:?} (singular values {:?})",
+        s.undetermined,
+        s.singular_values
+    );
+    assert!(s.standard_errors.iter().all(Option::is_none));
+    // The direction not seen is that of constant η L³: d(ln η) = −3 d(ln L),
+    // in the unit cube's coordinates u = ln(p/lower)/ln(upper/lower).
+    let (_, members) = &s.undetermined[0];
+    let w = |n: &str| members.iter().find(|(name, _)| name == n).unwrap().1;
+    let (span_eta, span_l) = ((0.08f64 / 0.02).ln(), (0.0125f64 / 0.008).ln());
+    let ratio = (w("bearing.viscosity") * span_eta) / (w("bearing.length") * span_l);
+    assert!((ratio + 3.0).abs() < 0.05, "d ln η / d ln L along the unseen direction: {ratio}");
+    // What the observations do see, η L³, is recovered.
+    let product = |v: &[f64]| v[0] * v[1].powi(3);
+    assert!((product(&fitted.best) / product(&truth) - 1.0).abs() < 2e-3, "η L³: {:e}", product(&fitted.best));
+}
+
+fn rotorbed(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_rotorbed")).args(args).output().expect("run rotorbed")
+}
+
+#[test]
+fn a_runup_record_of_a_perturbed_rotor_with_noise_is_fitted_back() {
+    let dir = std::env::temp_dir().join(format!("rotorbed-fit-record-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let truth = [2.0e-4, 0.05];
+    std::fs::write(dir.join("truth.toml"), format!("unbalance = {:e}\nbearing.viscosity = {:e}\n", truth[0], truth[1]))
+        .unwrap();
+    let run = dir.join("run");
+    let (truth_file, run_dir) = (dir.join("truth.toml"), run.display().to_string());
+    let o = rotorbed(&[
+        "runup",
+        "--from-rpm",
+        "600",
+        "--to-rpm",
+        "2600",
+        "--duration",
+        "4",
+        "--faults",
+        "none",
+        "--params",
+        truth_file.to_str().unwrap(),
+        "--out",
+        &run_dir,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // 5 µm of white noise on disc 2's probes (about 1 % of the 1X at the
+    // critical speed), as a measurement would have.
+    let text = std::fs::read_to_string(run.join("runup.csv")).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    let columns: Vec<&str> = header.split(',').collect();
+    let noisy: Vec<usize> =
+        ["disc2_x_m", "disc2_y_m"].iter().map(|c| columns.iter().position(|h| h == c).unwrap()).collect();
+    let mut noise = Noise(5);
+    let mut measured = format!("{header}\n");
+    for line in lines {
+        let mut cells: Vec<String> = line.split(',').map(str::to_string).collect();
+        for &c in &noisy {
+            let v: f64 = cells[c].parse().unwrap();
+            cells[c] = format!("{:e}", v + 5e-6 * noise.normal());
+        }
+        measured.push_str(&cells.join(","));
+        measured.push('\n');
+    }
+    std::fs::write(dir.join("measured.csv"), measured).unwrap();
+    std::fs::write(
+        dir.join("obs.toml"),
+        r#"
+        [[free]]
+        name = "unbalance"
+        lower = 5e-5
+        upper = 5e-4
+        scale = "log"
+        [[free]]
+        name = "bearing.viscosity"
+        lower = 0.02
+        upper = 0.08
+        scale = "log"
+        [[record]]
+        file = "measured.csv"
+        channels = ["disc2_x_m", "disc2_y_m"]
+        angle_column = "rotor_angle_rad"
+        start_s = 0.3
+        faults = "none"
+        [search]
+        particles = 10
+        iterations = 5
+        local_iterations = 40
+        "#,
+    )
+    .unwrap();
+    let out = dir.join("fit");
+    let o =
+        rotorbed(&["fit", "--observations", dir.join("obs.toml").to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // The fitted parameter file, as every other command reads it.
+    let fitted: toml::Table = std::fs::read_to_string(out.join("params.toml")).unwrap().parse().unwrap();
+    let value = |k: &str| -> f64 {
+        let (table, key) = k.rsplit_once('.').map_or((&fitted, k), |(t, key)| (fitted[t].as_table().unwrap(), key));
+        table[key].as_float().unwrap()
+    };
+    let sensitivity = std::fs::read_to_string(out.join("sensitivity.csv")).unwrap();
+    let se = |name: &str| -> f64 {
+        let row = sensitivity.lines().find(|l| l.starts_with(&format!("{name},"))).unwrap();
+        row.split(',').nth(2).unwrap().parse().unwrap()
+    };
+    for (name, want) in [("unbalance", truth[0]), ("bearing.viscosity", truth[1])] {
+        let got = value(name);
+        assert!((got - want).abs() <= 0.03 * want, "{name}: fitted {got:e}, truth {want:e}");
+        assert!((got - want).abs() <= 3.0 * se(name), "{name}: fitted {got:e}, truth {want:e}, s.e. {:e}", se(name));
+    }
+    for file in ["report.md", "residuals.csv", "evaluations.csv", "convergence.png"] {
+        assert!(out.join(file).is_file(), "{file} written");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bad_observation_files_are_refused_naming_the_field() {
+    let dir = std::env::temp_dir().join(format!("rotorbed-fit-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("short.csv"), "time_s,speed_rpm,disc2_y_m\n0,1000,1e-6\n").unwrap();
+    let free = "[[free]]\nname = \"unbalance\"\nlower = 1e-5\nupper = 1e-3\n";
+    let feature = "[[feature]]\nkind = \"natural_frequency\"\nspeed_rpm = 3000\nvalue = 26\n";
+    let cases: [(String, &str); 14] = [
+        (
+            format!("{free}[[feature]]\nkind = \"natural_frequency\"\nspeed_rpm = 3000\nvalue = 26\ncolour = 1\n"),
+            "colour",
+        ),
+        ("[[free]]\nname = \"unbalance\"\nupper = 1e-3\n".to_string() + feature, "lower"),
+        ("[[free]]\nname = \"unbalance\"\nlower = 1e-3\nupper = 1e-5\n".to_string() + feature, "upper"),
+        ("[[free]]\nname = \"unbalance\"\nlower = 0\nupper = 1e-3\nscale = \"log\"\n".to_string() + feature, "scale"),
+        ("[[free]]\nname = \"bearing.colour\"\nlower = 0\nupper = 1\n".to_string() + feature, "bearing.colour"),
+        (
+            "[[free]]\nname = \"solver.time_step\"\nlower = 1e-5\nupper = 1e-4\n".to_string() + feature,
+            "solver.time_step",
+        ),
+        (free.to_string(), "nothing observed"),
+        (feature.to_string(), "[[free]]"),
+        (format!("{free}[[feature]]\nkind = \"whirl_speed\"\nvalue = 1\n"), "whirl_speed"),
+        (format!("{free}[[feature]]\nkind = \"amplitude\"\nspeed_rpm = 3000\nvalue = 1e-4\n"), "channel"),
+        (format!("{free}[[feature]]\nkind = \"period\"\nspeed_rpm = 3000\nplace = \"disc2\"\nvalue = 2.5\n"), "value"),
+        (format!("{free}[[record]]\nfile = \"none.csv\"\nchannels = [\"disc2_y_m\"]\n"), "none.csv"),
+        (format!("{free}[[record]]\nfile = \"short.csv\"\nchannels = [\"disc2_x_m\"]\n"), "disc2_x_m"),
+        (
+            format!("{free}[[record]]\nfile = \"short.csv\"\nchannels = [\"disc2_y_m\"]\nwindow_revolutions = 3\n"),
+            "window_revolutions",
+        ),
+    ];
+    for (i, (text, named)) in cases.iter().enumerate() {
+        let path = dir.join(format!("obs{i}.toml"));
+        std::fs::write(&path, text).unwrap();
+        let o =
+            rotorbed(&["fit", "--observations", path.to_str().unwrap(), "--out", dir.join("out").to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "case {i}: {err}");
+        assert!(err.contains(named), "case {i}: `{named}` not named in: {err}");
+        assert!(!err.contains("panicked"), "case {i}: {err}");
+    }
+    // A model channel the rotor does not have, named before any run.
+    let path = dir.join("channel.toml");
+    std::fs::write(
+        &path,
+        format!("{free}[[record]]\nfile = \"short.csv\"\nchannels = [\"probe_y_m\"]\ncolumns = [\"disc2_y_m\"]\n"),
+    )
+    .unwrap();
+    let o = rotorbed(&["fit", "--observations", path.to_str().unwrap(), "--out", dir.join("out").to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("no channel `probe_y_m`"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
