@@ -48,6 +48,7 @@ fn assert_recovered(fitted: &Fitted, truth: &[f64], relative: f64) {
     for (j, name) in fitted.problem.names().iter().enumerate() {
         let (got, want) = (fitted.best[j], truth[j]);
         let se = fitted.sensitivity.standard_errors[j].unwrap_or_else(|| panic!("{name} not determined"));
+        eprintln!("{name}: fitted {got:e}, truth {want:e}, standard error {se:e} ({:.0} s)", fitted.wall_s);
         assert!((got - want).abs() <= relative * want.abs(), "{name}: fitted {got:e}, truth {want:e}");
         assert!((got - want).abs() <= 3.0 * se, "{name}: fitted {got:e}, truth {want:e}, standard error {se:e}");
     }
@@ -292,6 +293,7 @@ fn a_runup_record_of_a_perturbed_rotor_with_noise_is_fitted_back() {
     let o =
         rotorbed(&["fit", "--observations", dir.join("obs.toml").to_str().unwrap(), "--out", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    eprintln!("{}", String::from_utf8_lossy(&o.stdout).lines().last().unwrap_or_default());
     // The fitted parameter file, as every other command reads it.
     let fitted: toml::Table = std::fs::read_to_string(out.join("params.toml")).unwrap().parse().unwrap();
     let value = |k: &str| -> f64 {
@@ -305,6 +307,7 @@ fn a_runup_record_of_a_perturbed_rotor_with_noise_is_fitted_back() {
     };
     for (name, want) in [("unbalance", truth[0]), ("bearing.viscosity", truth[1])] {
         let got = value(name);
+        eprintln!("{name}: fitted {got:e}, truth {want:e}, standard error {:e}", se(name));
         assert!((got - want).abs() <= 0.03 * want, "{name}: fitted {got:e}, truth {want:e}");
         assert!((got - want).abs() <= 3.0 * se(name), "{name}: fitted {got:e}, truth {want:e}, s.e. {:e}", se(name));
     }
@@ -367,5 +370,74 @@ fn bad_observation_files_are_refused_naming_the_field() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("no channel `probe_y_m`"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The `[[feature]]` value of the paper rotor at its defaults.
+fn feature_value(text: &str) -> f64 {
+    let free = "[[free]]\nname = \"unbalance\"\nlower = 1e-5\nupper = 1e-3\n";
+    let subject = Subject::paper(None).unwrap();
+    let obs = Observations::from_toml(&format!("{free}{text}"), Path::new(".")).unwrap();
+    let model = subject.model(&["unbalance".into()], &[156e-6]).unwrap();
+    let runs = features::steady_runs(&obs.features);
+    let traces = features::steady_traces(&model, &runs);
+    features::value(&model, &obs.features[0], &runs, &traces).unwrap()
+}
+
+#[test]
+fn steady_run_features_read_what_the_sweep_reads() {
+    let dir = std::env::temp_dir().join(format!("rotorbed-fit-sweep-{}", std::process::id()));
+    let sweep = |from: &str, to: &str, settle: &str, record: &str, out: &str| -> String {
+        let out = dir.join(out);
+        let o = rotorbed(&[
+            "sweep",
+            "--from-rpm",
+            from,
+            "--to-rpm",
+            to,
+            "--step-rpm",
+            "250",
+            "--faults",
+            "none",
+            "--settle",
+            settle,
+            "--record",
+            record,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read_to_string(out.join("bands.csv")).unwrap()
+            + &std::fs::read_to_string(out.join("peaks.csv")).unwrap()
+    };
+    // The ½X whirl band's start (2425 rpm on a 25 rpm grid, docs/paper.md):
+    // absent at 2250 rpm, present at 2500 and 2750 in the sweep's bands.
+    let bands = sweep("2250", "2750", "2", "1", "whirl");
+    let row = |signal: &str, from: &str| {
+        bands.lines().find(|l| l.starts_with(&format!("{signal},{from},"))).unwrap().to_string()
+    };
+    assert!(!row("journal_right_y", "2250").contains("1/2fr") && row("journal_right_y", "2500").contains("1/2fr"));
+    let onset = feature_value(
+        "[[feature]]\nkind = \"appears\"\ncomponent = \"half_x\"\nchannel = \"journal_right_y_m\"\nfrom_rpm = 2250\nto_rpm = 2750\nstep_rpm = 250\nfaults = \"none\"\nsettle = 2\nrecord = 1\nvalue = 2400\n",
+    );
+    assert_eq!(onset, 2375.0);
+    // The motion's period at 2250 and 2500 rpm: the sweep's `disc2_period`.
+    for (rpm, period) in [("2250", 1.0), ("2500", 2.0)] {
+        let peaks = bands.lines().find(|l| l.starts_with(&format!("{rpm},"))).unwrap();
+        let swept: f64 = peaks.split(',').nth(9).unwrap().parse().unwrap();
+        assert_eq!(swept, period, "the sweep's period at {rpm} rpm");
+        let got = feature_value(&format!(
+            "[[feature]]\nkind = \"period\"\nspeed_rpm = {rpm}\nplace = \"disc2\"\nfaults = \"none\"\nsettle = 2\nrecord = 1\nvalue = 1\n"
+        ));
+        assert_eq!(got, period, "period at {rpm} rpm");
+    }
+    // The whip at 5000 rpm: fn1 of the sweep's bands, within its 0.5 Hz bins.
+    let whip = sweep("5000", "5000", "4", "2", "whip");
+    let fn1: f64 =
+        whip.lines().find(|l| l.starts_with("disc2_y,")).unwrap().split(',').nth(5).unwrap().parse().unwrap();
+    let got = feature_value(
+        "[[feature]]\nkind = \"natural_peak\"\nspeed_rpm = 5000\nchannel = \"disc2_y_m\"\nfaults = \"none\"\nsettle = 4\nrecord = 2\nvalue = 30\n",
+    );
+    assert!((got - fn1).abs() <= 0.5, "fn1 {got} Hz, the sweep's {fn1} Hz");
     std::fs::remove_dir_all(&dir).ok();
 }
