@@ -46,6 +46,10 @@ enum Command {
     /// observed features and measured records: best values, residuals,
     /// sensitivity, the fitted file.
     Fit(fit::Args),
+    /// The residuals of a fit's observations at given values (what a Dask
+    /// worker of `fit --scheduler` runs).
+    #[command(hide = true)]
+    FitResiduals(fit::ResidualsArgs),
 }
 
 fn main() {
@@ -62,6 +66,7 @@ fn main() {
         Command::ImportRoss(a) => import_ross::run(a),
         Command::ExportRoss(a) => export_ross::run(a),
         Command::Fit(a) => fit::run(a),
+        Command::FitResiduals(a) => fit::run_residuals(a),
     };
     if let Err(e) = result {
         eprintln!("rotorbed: {e}");

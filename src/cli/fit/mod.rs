@@ -6,6 +6,7 @@
 //! the result is the best values, every observation's residual, the
 //! sensitivity at the optimum and the fitted file for every other command.
 
+pub mod dask;
 pub mod features;
 pub mod observations;
 pub mod problem;
@@ -41,6 +42,14 @@ pub struct Args {
     /// Worker threads for the simulations (default: one per core).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Run the evaluations on the Dask cluster of this scheduler
+    /// (`tcp://host:8786`; `local`: a LocalCluster of two workers) rather
+    /// than on threads. Every worker gets this binary and the fit's files.
+    #[arg(long, value_name = "ADDR")]
+    pub scheduler: Option<String>,
+    /// The Python with `distributed` that talks to the scheduler.
+    #[arg(long, value_name = "PYTHON", default_value = ".venv/bin/python")]
+    pub python: PathBuf,
     /// Output folder: `report.md`, the fitted `params.toml` (paper) or
     /// `rotor.toml` (rotor file), `residuals.csv`, `sensitivity.csv`,
     /// `evaluations.csv`, `convergence.png`.
@@ -64,23 +73,68 @@ pub struct Fitted {
 
 /// Fits `subject` to `observations` on `threads` worker threads.
 pub fn fit(subject: Subject, observations: Observations, threads: Option<usize>) -> Result<Fitted, CliError> {
+    solve(Problem::new(subject, observations)?, threads)
+}
+
+/// A pool of `threads` (default: one per core) with stacks big enough for
+/// the simulators.
+fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool, CliError> {
     if threads == Some(0) {
         return Err("--threads must be at least 1".into());
     }
-    let problem = Problem::new(subject, observations)?;
     let mut pool = rayon::ThreadPoolBuilder::new().stack_size(256 << 20);
     if let Some(n) = threads {
         pool = pool.num_threads(n);
     }
-    let pool = pool.build().map_err(|e| format!("cannot start the worker threads: {e}"))?;
+    pool.build().map_err(|e| format!("cannot start the worker threads: {e}"))
+}
+
+/// Searches `problem`, then reads its parts and sensitivity at the best point.
+pub fn solve(problem: Problem, threads: Option<usize>) -> Result<Fitted, CliError> {
     let started = std::time::Instant::now();
-    let (best, parts, sensitivity) = pool.install(|| -> Result<_, CliError> {
+    let (best, parts, sensitivity) = pool(threads)?.install(|| -> Result<_, CliError> {
         let best = problem.search()?;
         let parts = problem.parts(&best);
-        let sensitivity = sensitivity::at(&problem, &best);
+        let sensitivity = sensitivity::at(&problem, &best)?;
         Ok((best, parts, sensitivity))
     })?;
     Ok(Fitted { problem, best, parts, sensitivity, wall_s: started.elapsed().as_secs_f64() })
+}
+
+/// Options of `rotorbed fit-residuals`, which a Dask worker runs.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ResidualsArgs {
+    /// The observations file.
+    #[arg(long)]
+    pub observations: PathBuf,
+    /// Rotor file.
+    #[arg(long)]
+    pub rotor: Option<PathBuf>,
+    /// Parameter file.
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+    /// Worker threads.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// The free parameters' values, comma separated.
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    pub values: Vec<f64>,
+}
+
+/// `rotorbed fit-residuals`: the residuals at the values, on one line.
+pub fn run_residuals(args: &ResidualsArgs) -> Result<(), CliError> {
+    let observations = Observations::from_file(&args.observations)?;
+    if args.values.len() != observations.free.len() {
+        return Err(format!("--values: {} values for {} free parameters", args.values.len(), observations.free.len()));
+    }
+    let subject = match &args.rotor {
+        Some(path) => Subject::rotor(path, args.params.as_deref())?,
+        None => Subject::paper(args.params.as_deref())?,
+    };
+    let problem = Problem::new(subject, observations)?;
+    let r = pool(args.threads)?.install(|| problem.residuals(&args.values));
+    say!("{}", dask::format_residuals(&r));
+    Ok(())
 }
 
 /// `rotorbed fit`.
@@ -90,7 +144,23 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         Some(path) => Subject::rotor(path, args.params.as_deref())?,
         None => Subject::paper(args.params.as_deref())?,
     };
-    let fitted = fit(subject, observations, args.threads)?;
+    let mut problem = Problem::new(subject, observations)?;
+    if let Some(address) = &args.scheduler {
+        let rotor = match &problem.subject {
+            Subject::Rotor(r) => Some(r.document.to_string()),
+            Subject::Paper(_) => None,
+        };
+        let files = dask::Files {
+            observations: &args.observations,
+            records: problem.observations.records.iter().map(|r| r.file.clone()).collect(),
+            rotor,
+            params: args.params.as_deref(),
+        };
+        let cluster = dask::Cluster::start(address, &args.python, &files)?;
+        eprintln!("fit: evaluations on {} Dask workers ({address})", cluster.workers);
+        problem = problem.on(cluster);
+    }
+    let fitted = solve(problem, args.threads)?;
     std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
     let written = write(&args.out, &fitted, &args.observations)?;
     say!("{}", report(&fitted, &written));

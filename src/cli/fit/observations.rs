@@ -188,6 +188,9 @@ pub struct Search {
     pub local_iterations: u64,
     /// Seed of the global search's random numbers.
     pub seed: u64,
+    /// Step of the Jacobian's central differences, in the unit cube: small
+    /// for smooth features, a grid step's worth for band edges and periods.
+    pub jacobian_step: f64,
 }
 
 /// An observations file, read and checked.
@@ -422,7 +425,14 @@ impl Observations {
                     iterations: e.count("iterations", d.iterations)?,
                     local_iterations: e.count("local_iterations", d.local_iterations)?,
                     seed: e.count("seed", d.seed)?,
+                    jacobian_step: e.positive("jacobian_step", Some(d.jacobian_step))?,
                 };
+                if s.jacobian_step > 0.5 {
+                    return Err(format!(
+                        "observations: [search]: `jacobian_step` must be at most 0.5, got {}",
+                        s.jacobian_step
+                    ));
+                }
                 e.finish()?;
                 s
             }
@@ -434,9 +444,9 @@ impl Observations {
 
 impl Search {
     /// The defaults for `n` free parameters: 8 + 4n particles over 12
-    /// iterations, then 60 n local iterations.
+    /// iterations, then 60 n local iterations; a Jacobian step of 0.001.
     pub fn default_for(n: usize) -> Self {
-        Self { particles: 8 + 4 * n, iterations: 12, local_iterations: 60 * n as u64, seed: 1 }
+        Self { particles: 8 + 4 * n, iterations: 12, local_iterations: 60 * n as u64, seed: 1, jacobian_step: 1e-3 }
     }
 }
 

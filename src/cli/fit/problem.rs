@@ -6,13 +6,14 @@
 
 use std::sync::Mutex;
 
-use argmin::core::{CostFunction, Error as ArgminError, Executor};
+use argmin::core::{CostFunction, Error as ArgminError, Executor, SendAlias, SyncAlias};
 use argmin::solver::neldermead::NelderMead;
 use argmin::solver::particleswarm::ParticleSwarm;
 use rand::SeedableRng;
 use rayon::prelude::*;
 
 use super::super::CliError;
+use super::dask::Cluster;
 use super::features::{self, steady_runs, steady_traces};
 use super::observations::{FeatureKind, Observations, Steady};
 use super::record::{self, Measured};
@@ -84,6 +85,7 @@ pub struct Problem {
     runs: Vec<Steady>,
     stage: Mutex<Stage>,
     log: Mutex<Vec<Evaluation>>,
+    cluster: Option<Cluster>,
 }
 
 impl Problem {
@@ -127,7 +129,14 @@ impl Problem {
             runs,
             stage: Mutex::new(Stage::Global),
             log: Mutex::new(Vec::new()),
+            cluster: None,
         })
+    }
+
+    /// The problem with its evaluations on `cluster` rather than on threads.
+    pub fn on(mut self, cluster: Cluster) -> Self {
+        self.cluster = Some(cluster);
+        self
     }
 
     /// The free parameters' names.
@@ -208,19 +217,20 @@ impl Problem {
         self.parts(values).into_iter().flat_map(|p| p.residuals).collect()
     }
 
-    /// The objective at `values`, logged under the present stage.
-    pub fn cost(&self, values: &[f64]) -> f64 {
-        self.logged_residuals(values).iter().map(|r| r * r).sum()
-    }
-
-    /// [`Problem::residuals`], with the objective they give logged under
-    /// the present stage.
-    pub fn logged_residuals(&self, values: &[f64]) -> Vec<f64> {
-        let residuals = self.residuals(values);
-        let cost = residuals.iter().map(|r| r * r).sum();
+    /// The residuals at each of `points` (values), on the cluster if the
+    /// problem has one, on threads otherwise; each logged, in the order of
+    /// the points, under the present stage.
+    pub fn logged_residuals(&self, points: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, CliError> {
+        let residuals = match &self.cluster {
+            Some(c) => c.residuals(points)?,
+            None => points.par_iter().map(|v| self.residuals(v)).collect(),
+        };
         let stage = *self.stage.lock().unwrap_or_else(|e| e.into_inner());
-        self.log.lock().unwrap_or_else(|e| e.into_inner()).push(Evaluation { stage, values: values.to_vec(), cost });
-        residuals
+        let mut log = self.log.lock().unwrap_or_else(|e| e.into_inner());
+        for (values, r) in points.iter().zip(&residuals) {
+            log.push(Evaluation { stage, values: values.clone(), cost: r.iter().map(|x| x * x).sum() });
+        }
+        Ok(residuals)
     }
 
     /// Sets the stage the next evaluations are logged under.
@@ -305,13 +315,39 @@ const OUTSIDE: f64 = 1e6;
 /// distance (the simplex search knows no bounds).
 struct Objective<'a>(&'a Problem);
 
+impl Objective<'_> {
+    /// The objectives at the points `u` of the unit cube (or beyond it).
+    fn costs(&self, u: &[&Vec<f64>]) -> Result<Vec<f64>, ArgminError> {
+        let inside: Vec<Vec<f64>> = u.iter().map(|u| u.iter().map(|x| x.clamp(0.0, 1.0)).collect()).collect();
+        let values: Vec<Vec<f64>> = inside.iter().map(|i| self.0.values(i)).collect();
+        let residuals = self.0.logged_residuals(&values).map_err(ArgminError::msg)?;
+        Ok(u.iter()
+            .zip(&inside)
+            .zip(&residuals)
+            .map(|((u, i), r)| {
+                let excess: f64 = u.iter().zip(i).map(|(a, b)| (a - b).powi(2)).sum();
+                r.iter().map(|x| x * x).sum::<f64>() + OUTSIDE * excess
+            })
+            .collect())
+    }
+}
+
 impl CostFunction for Objective<'_> {
     type Param = Vec<f64>;
     type Output = f64;
 
     fn cost(&self, u: &Vec<f64>) -> Result<f64, ArgminError> {
-        let inside: Vec<f64> = u.iter().map(|x| x.clamp(0.0, 1.0)).collect();
-        let excess: f64 = u.iter().zip(&inside).map(|(a, b)| (a - b).powi(2)).sum();
-        Ok(self.0.cost(&self.0.values(&inside)) + OUTSIDE * excess)
+        Ok(self.costs(&[u])?[0])
+    }
+
+    /// A swarm iteration's particles at once: on threads or on the cluster.
+    fn bulk_cost<P>(&self, params: &[P]) -> Result<Vec<f64>, ArgminError>
+    where
+        P: std::borrow::Borrow<Vec<f64>> + SyncAlias,
+        f64: SendAlias,
+        Self: SyncAlias,
+    {
+        let points: Vec<&Vec<f64>> = params.iter().map(|p| p.borrow()).collect();
+        self.costs(&points)
     }
 }

@@ -1,5 +1,6 @@
 //! What the observations tell of each free parameter at the optimum: the
-//! Jacobian of the residuals by central differences in the unit cube, the
+//! Jacobian of the residuals by central differences in the unit cube (the
+//! observations file's step), the
 //! linearised covariance `(JᵀJ)⁻¹` (the residuals are already divided by
 //! their standard uncertainties), the standard errors and correlations it
 //! gives, and the directions of parameter space the residuals do not see
@@ -7,13 +8,10 @@
 //! tell apart.
 
 use nalgebra::{DMatrix, DVector};
-use rayon::prelude::*;
 
+use super::super::CliError;
 use super::observations::Scale;
 use super::problem::{Problem, Stage};
-
-/// Step of the central differences, in the unit cube.
-pub const STEP: f64 = 1e-3;
 
 /// A singular value of J below this fraction of the largest marks a
 /// direction the observations do not determine.
@@ -45,23 +43,30 @@ pub struct Sensitivity {
 }
 
 /// The sensitivity of `problem` at `best` (values).
-pub fn at(problem: &Problem, best: &[f64]) -> Sensitivity {
+pub fn at(problem: &Problem, best: &[f64]) -> Result<Sensitivity, CliError> {
     problem.set_stage(Stage::Sensitivity);
     let free = &problem.observations.free;
     let n = free.len();
     let u0: Vec<f64> = free.iter().zip(best).map(|(f, v)| f.unit(*v)).collect();
-    // Each column from two points inside the cube (one-sided at a bound).
-    let columns: Vec<Vec<f64>> = (0..n)
-        .into_par_iter()
-        .map(|j| {
-            let (lo, hi) = ((u0[j] - STEP).max(0.0), (u0[j] + STEP).min(1.0));
+    let step = problem.observations.search.jacobian_step;
+    // Each column from two points inside the cube (one-sided at a bound),
+    // all 2n evaluated at once.
+    let brackets: Vec<(f64, f64)> = (0..n).map(|j| ((u0[j] - step).max(0.0), (u0[j] + step).min(1.0))).collect();
+    let points: Vec<Vec<f64>> = (0..n)
+        .flat_map(|j| {
             let at = |x: f64| {
                 let mut u = u0.clone();
                 u[j] = x;
-                problem.logged_residuals(&problem.values(&u))
+                problem.values(&u)
             };
-            let (a, b) = (at(lo), at(hi));
-            a.iter().zip(&b).map(|(a, b)| (b - a) / (hi - lo)).collect()
+            [at(brackets[j].0), at(brackets[j].1)]
+        })
+        .collect();
+    let r = problem.logged_residuals(&points)?;
+    let columns: Vec<Vec<f64>> = (0..n)
+        .map(|j| {
+            let (lo, hi) = brackets[j];
+            r[2 * j].iter().zip(&r[2 * j + 1]).map(|(a, b)| (b - a) / (hi - lo)).collect()
         })
         .collect();
     let m = columns.first().map_or(0, Vec::len);
@@ -129,5 +134,5 @@ pub fn at(problem: &Problem, best: &[f64]) -> Sensitivity {
             }
         }
     }
-    Sensitivity { names, jacobian, standard_errors, correlations, singular_values, undetermined, confounded }
+    Ok(Sensitivity { names, jacobian, standard_errors, correlations, singular_values, undetermined, confounded })
 }
