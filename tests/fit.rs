@@ -441,3 +441,52 @@ fn steady_run_features_read_what_the_sweep_reads() {
     assert!((got - fn1).abs() <= 0.5, "fn1 {got} Hz, the sweep's {fn1} Hz");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_steady_records_spectrum_is_fitted_back() {
+    let dir = std::env::temp_dir().join(format!("rotorbed-fit-spectrum-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let truth = 1.9e-4;
+    std::fs::write(dir.join("truth.toml"), format!("unbalance = {truth:e}\n")).unwrap();
+    let sim = dir.join("sim");
+    let o = rotorbed(&[
+        "simulate",
+        "--speed-rpm",
+        "2000",
+        "--duration",
+        "1",
+        "--settle",
+        "1",
+        "--faults",
+        "none",
+        "--params",
+        dir.join("truth.toml").to_str().unwrap(),
+        "--out",
+        sim.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // 2 µm of white noise on disc 2's y.
+    let text = std::fs::read_to_string(sim.join("outputs.csv")).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    let c = header.split(',').position(|h| h == "disc2_y_m").unwrap();
+    let mut noise = Noise(9);
+    let mut measured = format!("{header}\n");
+    for line in lines {
+        let mut cells: Vec<String> = line.split(',').map(str::to_string).collect();
+        cells[c] = format!("{:e}", cells[c].parse::<f64>().unwrap() + 2e-6 * noise.normal());
+        measured.push_str(&cells.join(","));
+        measured.push('\n');
+    }
+    std::fs::write(dir.join("measured.csv"), measured).unwrap();
+    let obs = format!(
+        "[[free]]\nname = \"unbalance\"\nlower = 5e-5\nupper = 5e-4\nscale = \"log\"\n\
+         [[record]]\nfile = \"{}\"\nchannels = [\"disc2_y_m\"]\nquantity = \"spectrum\"\nmax_hz = 120\nsettle = 1\nfaults = \"none\"\n\
+         [search]\nparticles = 6\niterations = 3\nlocal_iterations = 20\n",
+        dir.join("measured.csv").display()
+    );
+    let subject = Subject::paper(None).unwrap();
+    let fitted = fit(subject, Observations::from_toml(&obs, Path::new("/")).unwrap(), None).unwrap();
+    assert_recovered(&fitted, &[truth], 0.01);
+    std::fs::remove_dir_all(&dir).ok();
+}

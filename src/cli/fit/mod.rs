@@ -225,10 +225,13 @@ pub fn write(dir: &Path, f: &Fitted, observations: &Path) -> Result<String, CliE
     for n in &names {
         csv.push_str(&format!(",{n}"));
     }
+    for part in &f.parts {
+        csv.push_str(&format!(",{}", quote(&format!("residual: {}", part.label))));
+    }
     csv.push('\n');
     for (i, e) in log.iter().enumerate() {
         let _ = write!(csv, "{},{},{:e}", i + 1, e.stage.name(), e.cost);
-        for v in &e.values {
+        for v in e.values.iter().chain(&e.parts) {
             let _ = write!(csv, ",{v:e}");
         }
         csv.push('\n');
@@ -333,6 +336,22 @@ pub fn report(f: &Fitted, file: &str) -> String {
             rms(&part.residuals)
         );
     }
+    let _ = writeln!(
+        out,
+        "\nThe closest any evaluation came to each observation alone (RMS residual, and the evaluation: evaluations.csv):\n"
+    );
+    let _ = writeln!(out, "| observation | at the best values | closest | at evaluation |");
+    let _ = writeln!(out, "|---|---|---|---|");
+    let log = p.log();
+    for (k, part) in f.parts.iter().enumerate() {
+        let closest = log
+            .iter()
+            .enumerate()
+            .filter_map(|(i, e)| e.parts.get(k).map(|r| (i, *r)))
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        let (at, r) = closest.map_or(("—".to_string(), f64::NAN), |(i, r)| ((i + 1).to_string(), r));
+        let _ = writeln!(out, "| {} | {:.3} | {r:.3} | {at} |", part.label, rms(&part.residuals));
+    }
     let _ = writeln!(out, "\n## Sensitivity at the optimum\n");
     let _ = writeln!(out, "Jacobian column norms (residuals per whole search interval):");
     for (j, n) in names.iter().enumerate() {
@@ -362,7 +381,6 @@ pub fn report(f: &Fitted, file: &str) -> String {
     for (a, b, c) in &s.confounded {
         let _ = writeln!(out, "\nCannot be told apart: `{a}` and `{b}` (correlation {c:+.4}).");
     }
-    let log = p.log();
     let count = |st: Stage| log.iter().filter(|e| e.stage == st).count();
     let _ = writeln!(
         out,

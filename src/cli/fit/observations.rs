@@ -136,6 +136,9 @@ pub enum Quantity {
     Vector,
     /// The amplitude alone.
     Amplitude,
+    /// The amplitude spectrum of each channel over the compared part of the
+    /// record, bin by bin up to `max_hz` (orders and windows unused).
+    Spectrum,
 }
 
 /// A measured record compared as order tracks.
@@ -161,6 +164,9 @@ pub struct Record {
     pub orders: Vec<f64>,
     /// What is compared.
     pub quantity: Quantity,
+    /// The spectrum's top, Hz (default 3.5 × the record's top running
+    /// frequency).
+    pub max_hz: Option<f64>,
     /// Revolutions in each track window (even).
     pub window_revolutions: u32,
     /// Time before which the record is not compared, s (a start-up
@@ -580,7 +586,8 @@ fn record(mut e: Entry, dir: &Path) -> Result<Record, CliError> {
     let quantity = match e.text("quantity")?.as_deref() {
         None | Some("vector") => Quantity::Vector,
         Some("amplitude") => Quantity::Amplitude,
-        Some(other) => return Err(e.err("quantity", format!("must be vector or amplitude, got \"{other}\""))),
+        Some("spectrum") => Quantity::Spectrum,
+        Some(other) => return Err(e.err("quantity", format!("must be vector, amplitude or spectrum, got \"{other}\""))),
     };
     let tolerance = match e.number("tolerance")? {
         Some(t) if t > 0.0 => Some(t),
@@ -597,6 +604,11 @@ fn record(mut e: Entry, dir: &Path) -> Result<Record, CliError> {
         angle_column: e.text("angle_column")?,
         orders: e.numbers("orders")?.unwrap_or_else(|| vec![1.0]),
         quantity,
+        max_hz: match e.number("max_hz")? {
+            Some(f) if f > 0.0 => Some(f),
+            Some(f) => return Err(e.err("max_hz", format!("must be positive, got {f}"))),
+            None => None,
+        },
         window_revolutions: window_revolutions as u32,
         start_s: e.non_negative("start_s", 0.0)?,
         settle_s: e.non_negative("settle", 0.0)?,

@@ -15,7 +15,7 @@ use rayon::prelude::*;
 use super::super::CliError;
 use super::dask::Cluster;
 use super::features::{self, steady_runs, steady_traces};
-use super::observations::{FeatureKind, Observations, Steady};
+use super::observations::{FeatureKind, Observations, Quantity, Steady};
 use super::record::{self, Measured};
 use super::subject::{Model, Subject};
 
@@ -55,6 +55,9 @@ pub struct Evaluation {
     pub values: Vec<f64>,
     /// The objective there.
     pub cost: f64,
+    /// Each observation's RMS residual there, in the order of
+    /// [`Problem::parts`].
+    pub parts: Vec<f64>,
 }
 
 /// One observation's part of the objective at a point.
@@ -228,9 +231,26 @@ impl Problem {
         let stage = *self.stage.lock().unwrap_or_else(|e| e.into_inner());
         let mut log = self.log.lock().unwrap_or_else(|e| e.into_inner());
         for (values, r) in points.iter().zip(&residuals) {
-            log.push(Evaluation { stage, values: values.clone(), cost: r.iter().map(|x| x * x).sum() });
+            let mut rest = r.as_slice();
+            let parts = self
+                .part_sizes()
+                .into_iter()
+                .map(|n| {
+                    let (mine, others) = rest.split_at(n.min(rest.len()));
+                    rest = others;
+                    (mine.iter().map(|x| x * x).sum::<f64>() / n.max(1) as f64).sqrt()
+                })
+                .collect();
+            log.push(Evaluation { stage, values: values.clone(), cost: r.iter().map(|x| x * x).sum(), parts });
         }
         Ok(residuals)
+    }
+
+    /// How many residuals each observation gives, in the order of
+    /// [`Problem::parts`]: one a feature, a record's all of its points.
+    pub fn part_sizes(&self) -> Vec<usize> {
+        let features = self.observations.features.iter().map(|_| 1);
+        features.chain(self.measured.iter().map(expected_residuals)).collect()
     }
 
     /// Sets the stage the next evaluations are logged under.
@@ -279,11 +299,12 @@ impl Problem {
 }
 
 /// The count of residuals a record gives: each track point's (two for a
-/// vector).
+/// vector), or each spectrum bin's.
 fn expected_residuals(m: &Measured) -> usize {
     let per = match m.record.quantity {
-        super::observations::Quantity::Vector => 2,
-        super::observations::Quantity::Amplitude => 1,
+        Quantity::Vector => 2,
+        Quantity::Amplitude => 1,
+        Quantity::Spectrum => return m.spectra.iter().map(Vec::len).sum::<usize>().max(1),
     };
     m.tracks.iter().flatten().map(|t| t.vectors.len() * per).sum::<usize>().max(1)
 }

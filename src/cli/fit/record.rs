@@ -11,7 +11,7 @@ use nalgebra::Complex;
 use super::super::CliError;
 use super::observations::{Quantity, Record};
 use super::subject::{Drive, Model, Trace};
-use crate::signal::{order_vector_in_angle_window, unwrap_angle};
+use crate::signal::{amplitude_spectrum, order_vector_in_angle_window, unwrap_angle};
 
 /// A measured record, read.
 #[derive(Clone, Debug)]
@@ -29,6 +29,9 @@ pub struct Measured {
     pub signals: Vec<Vec<f64>>,
     /// Each channel's tracks (one per order), from the measured signals.
     pub tracks: Vec<Vec<Track>>,
+    /// Each channel's amplitude spectrum, bins 1 to the top (a spectrum
+    /// comparison), m.
+    pub spectra: Vec<Vec<f64>>,
 }
 
 /// One order's track of one channel: the vector at each window centre.
@@ -90,7 +93,15 @@ pub fn read(record: &Record) -> Result<Measured, CliError> {
         return Err(format!("record {file}: {} rows; a record needs at least three", time.len()));
     }
     let angle = if a_col.is_some() { unwrap_angle(&angle) } else { integrated_angle(&time, &speed_rpm) };
-    let mut m = Measured { record: record.clone(), time, speed_rpm, angle, signals, tracks: Vec::new() };
+    let mut m =
+        Measured { record: record.clone(), time, speed_rpm, angle, signals, tracks: Vec::new(), spectra: Vec::new() };
+    if record.quantity == Quantity::Spectrum {
+        m.spectra = m.signals.iter().map(|s| spectrum_of(&m, s)).collect();
+        if m.spectra.iter().all(Vec::is_empty) {
+            return Err(format!("record {file}: after start_s = {} s it holds no spectrum", record.start_s));
+        }
+        return Ok(m);
+    }
     m.tracks = m.signals.iter().map(|s| tracks_of(&m, s)).collect();
     if m.tracks.iter().flatten().all(|t| t.vectors.is_empty()) {
         return Err(format!(
@@ -151,6 +162,21 @@ fn tracks_of(m: &Measured, signal: &[f64]) -> Vec<Track> {
         .collect()
 }
 
+/// The amplitude spectrum of `signal` from `start_s` on, bins 1 (the mean
+/// left out) to the record's `max_hz`: 3.5 × its top running frequency by
+/// default.
+fn spectrum_of(m: &Measured, signal: &[f64]) -> Vec<f64> {
+    let start = m.time.partition_point(|&t| t < m.record.start_s);
+    let n = m.time.len() - start;
+    if n < 4 {
+        return Vec::new();
+    }
+    let rate = (n - 1) as f64 / (m.time[m.time.len() - 1] - m.time[start]);
+    let top = m.record.max_hz.unwrap_or_else(|| 3.5 * m.speed_rpm.iter().fold(0.0f64, |a, s| a.max(s.abs())) / 60.0);
+    let s = amplitude_spectrum(&signal[start..], rate);
+    s.freqs_hz.iter().zip(&s.amplitudes).skip(1).take_while(|(f, _)| **f <= top).map(|(_, a)| *a).collect()
+}
+
 /// The model's run through the record's speeds at its sample times.
 pub fn simulate(model: &Model, m: &Measured) -> Result<Trace, CliError> {
     let r = &m.record;
@@ -169,6 +195,14 @@ pub fn simulate(model: &Model, m: &Measured) -> Result<Trace, CliError> {
 pub fn residuals(m: &Measured, trace: &Trace) -> Result<Vec<f64>, CliError> {
     let r = &m.record;
     let mut out = Vec::new();
+    if r.quantity == Quantity::Spectrum {
+        for (channel, measured) in r.channels.iter().zip(&m.spectra) {
+            let modelled = spectrum_of(m, trace.channel(channel)?);
+            let sigma = r.tolerance.unwrap_or_else(|| 0.01 * measured.iter().fold(0.0, |a: f64, b| a.max(*b)));
+            let sigma = if sigma > 0.0 { sigma } else { f64::MIN_POSITIVE };
+            out.extend(measured.iter().zip(&modelled).map(|(a, b)| (b - a) / sigma));
+        }
+    }
     for (channel, measured) in r.channels.iter().zip(&m.tracks) {
         let modelled = tracks_of(m, trace.channel(channel)?);
         for (meas, sim) in measured.iter().zip(&modelled) {
@@ -181,6 +215,7 @@ pub fn residuals(m: &Measured, trace: &Trace) -> Result<Vec<f64>, CliError> {
                         out.extend([d.re, d.im]);
                     }
                     Quantity::Amplitude => out.push((zs.norm() - zm.norm()) / sigma),
+                    Quantity::Spectrum => unreachable!("a spectrum has no tracks"),
                 }
             }
         }
