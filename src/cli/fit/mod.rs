@@ -160,7 +160,13 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         eprintln!("fit: evaluations on {} Dask workers ({address})", cluster.workers);
         problem = problem.on(cluster);
     }
-    let fitted = solve(problem, args.threads)?;
+    let bar = indicatif::ProgressBar::new_spinner();
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{spinner} fit: {msg}, {elapsed_precise} elapsed")
+            .map_err(|e| e.to_string())?,
+    );
+    let fitted = solve(problem.showing(bar.clone()), args.threads)?;
+    bar.finish_and_clear();
     std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
     let written = write(&args.out, &fitted, &args.observations)?;
     say!("{}", report(&fitted, &written));

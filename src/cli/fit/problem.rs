@@ -89,6 +89,7 @@ pub struct Problem {
     stage: Mutex<Stage>,
     log: Mutex<Vec<Evaluation>>,
     cluster: Option<Cluster>,
+    progress: Option<indicatif::ProgressBar>,
 }
 
 impl Problem {
@@ -133,12 +134,19 @@ impl Problem {
             stage: Mutex::new(Stage::Global),
             log: Mutex::new(Vec::new()),
             cluster: None,
+            progress: None,
         })
     }
 
     /// The problem with its evaluations on `cluster` rather than on threads.
     pub fn on(mut self, cluster: Cluster) -> Self {
         self.cluster = Some(cluster);
+        self
+    }
+
+    /// The problem showing its evaluations on `bar` (on a terminal).
+    pub fn showing(mut self, bar: indicatif::ProgressBar) -> Self {
+        self.progress = Some(bar);
         self
     }
 
@@ -242,6 +250,11 @@ impl Problem {
                 })
                 .collect();
             log.push(Evaluation { stage, values: values.clone(), cost: r.iter().map(|x| x * x).sum(), parts });
+        }
+        if let Some(bar) = &self.progress {
+            let best = log.iter().map(|e| e.cost).fold(f64::INFINITY, f64::min);
+            bar.set_message(format!("{} evaluations ({}), best objective {best:.4e}", log.len(), stage.name()));
+            bar.tick();
         }
         Ok(residuals)
     }
