@@ -182,7 +182,8 @@ impl Problem {
                 residuals: vec![PENALTY * f.weight.sqrt()],
                 failure: None,
             };
-            match model.as_ref().map_err(Clone::clone).and_then(|m| features::value(m, f, &self.runs, &traces)) {
+            let value = model.as_ref().map_err(Clone::clone).and_then(|m| features::value(m, f, &self.runs, &traces));
+            match value.and_then(|v| if v.is_finite() { Ok(v) } else { Err(format!("the model's value is {v}")) }) {
                 Ok(v) => {
                     part.model = Some(v);
                     part.residuals = vec![f.weight.sqrt() * (v - f.value) / f.tolerance];
@@ -206,6 +207,7 @@ impl Problem {
                 };
                 let run = model.as_ref().map_err(Clone::clone).and_then(|model| record::simulate(model, m));
                 match run.and_then(|trace| record::residuals(m, &trace)) {
+                    Ok(r) if r.iter().any(|x| !x.is_finite()) => failed("the model's run is not finite".into()),
                     Ok(r) if r.len() == count => Part {
                         label: m.record.label.clone(),
                         model: None,
