@@ -196,6 +196,12 @@ fn have_target() -> bool {
 /// Builds the firmware of `v` (its profile; `opt_level` instead of the
 /// profile's, if given) for the model image `image` (`None`: the paper
 /// rotor); its ELF.
+/// Held by a test while it builds the firmware and runs it: both tests
+/// build into each variant's one target folder (with or without an image),
+/// so a build of one between the other's build and its run would hand the
+/// other the wrong firmware.
+static FIRMWARE: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 fn build(v: &Variant, image: Option<&Path>, opt_level: Option<&str>) -> PathBuf {
     let dir = embedded_dir();
     let mut cmd = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
@@ -364,8 +370,10 @@ fn firmware_on_qemu_matches_host_bit_for_bit() {
         return;
     }
     for v in &VARIANTS {
+        let firmware = FIRMWARE.lock().unwrap_or_else(|e| e.into_inner());
         let elf = build(v, None, None);
         let text = run_qemu(v, &elf);
+        drop(firmware);
         let n = compare(v, &text);
         for line in
             text.lines().filter(|l| l.starts_with("ticks") || l.starts_with("stack") || l.starts_with("calibrate"))
@@ -440,7 +448,10 @@ fn firmware_of_a_model_image_matches_host_bit_for_bit() {
         // (The M7's at opt-level "s", as measure.py's --m7-opt-level s: with
         // the monitor, its opt-level 2 outgrows the 128 KiB of flash.)
         let opt_level = (v.profile == "m7").then_some("\"s\"");
-        let text = run_qemu(v, &build(v, Some(&path), opt_level));
+        let text = {
+            let _firmware = FIRMWARE.lock().unwrap_or_else(|e| e.into_inner());
+            run_qemu(v, &build(v, Some(&path), opt_level))
+        };
         let (mut sim, mut runs, mut compared, mut h) = (None::<(String, OverhungSimulator, u32)>, 0, 0, 0.0);
         let mut monitored: Option<Monitored<{ OVERHUNG.0 }, { OVERHUNG.1 }, { OVERHUNG.2 }>> = None;
         let mut indicators = 0;
