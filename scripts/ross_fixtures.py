@@ -28,6 +28,9 @@ Rotors (the <name> of each file):
                               with an aluminium sleeve over two elements (a
                               second ShaftElement at each one's n: ROSS's
                               layers of one section)
+  element_damping             built below: rotor_example() with each shaft
+                              element's own damping (beta = 2e-4 s, alpha 0)
+                              in place of a global pair
 
 Files, for each rotor:
   <name>.toml        rotor.save(path) exactly as ROSS writes it;
@@ -244,12 +247,26 @@ def sleeved_shaft():
     return rs.Rotor(shaft + sleeve, disks, bearings)
 
 
+def element_damping():
+    """ROSS's rotor_example() with each shaft element's own stiffness-
+    proportional damping (beta = 2e-4 s, alpha = 0) in place of a global
+    pair: ROSS sums the elements' alpha M_e + beta K_e."""
+    rotor = rs.rotor_example()
+    shaft = [
+        rs.ShaftElement(n=e.n, L=e.L, idl=e.idl, odl=e.odl, idr=e.idr, odr=e.odr, material=e.material,
+                        shear_effects=True, rotary_inertia=True, gyroscopic=True, alpha=0.0, beta=2.0e-4)
+        for e in rotor.shaft_elements
+    ]
+    return rs.Rotor(shaft, rotor.disk_elements, rotor.bearing_elements)
+
+
 ROTORS = {
     "rotor_example": rs.rotor_example,
     "rotor_example_with_damping": rs.rotor_example_with_damping,
     "tapered_three_bearing": tapered_three_bearing,
     "pedestal_support": pedestal_support,
     "sleeved_shaft": sleeved_shaft,
+    "element_damping": element_damping,
 }
 
 

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use rotorbed::linear_model::{LinearModel, Order};
-use rotorbed::rotor::{Interpolation, Rotor};
+use rotorbed::rotor::{ross, Damping, Interpolation, Rotor};
 use rotorbed_core::params::RPM;
 use serde_json::Value;
 
@@ -145,6 +145,56 @@ fn a_section_of_two_layers_has_rosss_modes() {
     let layered: Vec<usize> = (0..rotor.elements.len()).filter(|&e| !rotor.elements[e].layers.is_empty()).collect();
     assert_eq!((rotor.elements.len(), layered), (6, vec![2, 3]));
     full_and_reduced_are_rosss(name);
+}
+
+/// rotor_example() with every shaft element's own damping (β = 2e-4 s,
+/// α = 0) in place of a global pair: ROSS's Σ β K_e is rotorbed's β K,
+/// so the import's one Rayleigh pair gives ROSS's modes (full-order within
+/// 0.5 % and log decrements within 5 % or 0.01, reduced within 1 %).
+#[test]
+fn the_elements_own_common_damping_is_the_rotors_pair_with_rosss_modes() {
+    let name = "element_damping";
+    let rotor = Rotor::from_file(&fixture(&format!("{name}.toml"))).unwrap();
+    assert_eq!(rotor.damping, Damping::Coefficients { alpha: 0.0, beta: 2.0e-4 });
+    full_and_reduced_are_rosss(name);
+}
+
+/// SMALL with both its shaft elements' own `alpha` and `beta`.
+fn own(t: &str, alpha: &str, beta: &str) -> String {
+    let set = |tag: &str| format!("tag = \"{tag}\"\nalpha = {alpha}\nbeta = {beta}");
+    t.replacen("tag = \"Shaft Element 0\"\nalpha = 0.0\nbeta = 0.0", &set("Shaft Element 0"), 1).replacen(
+        "tag = \"Shaft Element 1\"",
+        &set("Shaft Element 1"),
+        1,
+    )
+}
+
+/// An element's own damping maps where it is the rotor's one pair: common
+/// to every element (α too on a rotor without discs); the global pair,
+/// when given, stands and the elements' are ignored, as ROSS ignores them.
+/// Elsewhere it is refused, naming the element and the field.
+#[test]
+fn an_elements_own_damping_maps_where_it_is_one_pair_and_is_refused_elsewhere() {
+    let read = |t: String| Rotor::from_ross(&t, "r.toml", "r").unwrap().damping;
+    assert_eq!(read(own(SMALL, "3.0", "1e-4")), Damping::Coefficients { alpha: 3.0, beta: 1e-4 });
+    let global =
+        |t: String| t.replacen("[parameters]\nalpha = 0.0\nbeta = 0.0", "[parameters]\nalpha = 0.0\nbeta = 5e-5", 1);
+    assert_eq!(read(global(own(SMALL, "3.0", "1e-4"))), Damping::Coefficients { alpha: 0.0, beta: 5e-5 });
+    let text = ross::rotor_file(&global(own(SMALL, "3.0", "1e-4")), "r.toml", "r").unwrap();
+    assert!(text.contains("ignored, as ROSS ignores them"), "{text}");
+    // One element's own, the other's not: no single pair.
+    refused(
+        |t| own(t, "0.0", "1e-4").replacen("alpha = 0.0\nbeta = 1e-4", "alpha = 0.0\nbeta = 2e-4", 1),
+        "Shaft Element",
+        "beta",
+    );
+    // α on a rotor with a disc: ROSS's element α leaves the disc undamped.
+    let disc = "[\"DiskElement_Disk\"]\nn = 1\nm = 10.0\nId = 0.1\nIp = 0.2\ntag = \"Disk\"\n";
+    refused(|t| format!("{}\n{disc}", own(t, "3.0", "0.0")), "Shaft Element 0", "discs");
+    assert_eq!(
+        read(format!("{}\n{disc}", own(SMALL, "0.0", "1e-4"))),
+        Damping::Coefficients { alpha: 0.0, beta: 1e-4 }
+    );
 }
 
 /// The imported bearings' coefficients, at every speed ROSS evaluated them

@@ -169,6 +169,8 @@ struct Shaft {
     inner: [f64; 2],
     outer: [f64; 2],
     material: usize,
+    /// The element's own `alpha` (1/s) and `beta` (s).
+    damping: [f64; 2],
 }
 
 #[derive(Clone, PartialEq)]
@@ -345,6 +347,12 @@ pub fn rotor_file(text: &str, file: &str, name: &str) -> Result<String, RotorFil
     let supports::Supports { bearings: supports, pedestals, masses } =
         supports::resolve(sections.len() + 1, supports, point_masses)?;
     discs.extend(masses);
+    let elements: Vec<&Shaft> = sections.iter().flat_map(|(s, layers)| std::iter::once(s).chain(layers)).collect();
+    let own = element_damping(source, &elements, alpha_beta, discs.len())?;
+    let ignored = own.is_none() && elements.iter().any(|s| s.damping != [0.0; 2]);
+    if let Some(pair) = own {
+        alpha_beta = pair;
+    }
 
     let mut out = String::new();
     let w = &mut out;
@@ -423,7 +431,13 @@ pub fn rotor_file(text: &str, file: &str, name: &str) -> Result<String, RotorFil
     for p in &pedestals {
         let _ = writeln!(w, "\n[[probe]]\nname = {}\npedestal = {}", quote(&p.name), quote(&p.name));
     }
-    let _ = writeln!(w, "\n[damping]\nalpha = {}\nbeta = {}", num(alpha_beta[0]), num(alpha_beta[1]));
+    let _ = writeln!(w, "\n[damping]");
+    if own.is_some() {
+        let _ = writeln!(w, "# every shaft element's own alpha and beta (ROSS's elemental damping)");
+    } else if ignored {
+        let _ = writeln!(w, "# [parameters]' pair; the elements' own alpha and beta are ignored, as ROSS ignores them");
+    }
+    let _ = writeln!(w, "alpha = {}\nbeta = {}", num(alpha_beta[0]), num(alpha_beta[1]));
     // Fixed-interface modes: twelve, or as many as the interior has (two a
     // node and two more a node off the boundary).
     let boundary: std::collections::BTreeSet<usize> = probes.keys().copied().collect();
@@ -448,15 +462,6 @@ fn shaft(t: &RossTable, materials: &mut Vec<Material>) -> Result<Shaft, RotorFil
     for field in ["axial_force", "torque"] {
         if t.opt_f64(field)?.is_some_and(|x| x != 0.0) {
             return Err(t.error(Some(field), "is not 0: rotorbed's elements carry no axial load or torque"));
-        }
-    }
-    for field in ["alpha", "beta"] {
-        if t.opt_f64(field)?.is_some_and(|x| x != 0.0) {
-            return Err(t.error(
-                Some(field),
-                "is not 0: an element's own damping; rotorbed damps the shaft with one Rayleigh pair, \
-                 [parameters] alpha and beta",
-            ));
         }
     }
     if let Some(method) = t.str("shear_method_calc") {
@@ -502,7 +507,47 @@ fn shaft(t: &RossTable, materials: &mut Vec<Material>) -> Result<Shaft, RotorFil
         inner: [t.f64("idl")?, t.f64("idr")?],
         outer: [t.f64("odl")?, t.f64("odr")?],
         material: index,
+        damping: [t.opt_f64("alpha")?.unwrap_or(0.0), t.opt_f64("beta")?.unwrap_or(0.0)],
     })
+}
+
+/// The rotor's Rayleigh pair from the shaft elements' own damping, when the
+/// global pair `global` is zero. ROSS sums `α_e M_e + β_e K_e` over the
+/// shaft elements (its discs and point masses undamped) and ignores the
+/// elements' pairs when the global one is given (with a warning); rotorbed
+/// damps the shaft with one pair, `α M + β K`, `M` with the discs. The two
+/// agree exactly when every element has the same pair and, if its `α` is
+/// not 0, the rotor has no disc and no point mass on the shaft. `None`: the
+/// elements add nothing (the global pair stands).
+fn element_damping(
+    source: Source,
+    shafts: &[&Shaft],
+    global: [f64; 2],
+    discs: usize,
+) -> Result<Option<[f64; 2]>, RotorFileError> {
+    let Some(first) = shafts.first() else { return Ok(None) };
+    if global != [0.0; 2] || shafts.iter().all(|s| s.damping == [0.0; 2]) {
+        return Ok(None);
+    }
+    let table = |s: &Shaft| format!("[\"ShaftElement_{}\"]", s.tag);
+    if let Some(other) = shafts.iter().find(|s| s.damping != first.damping) {
+        let field = if other.damping[0] != first.damping[0] { "alpha" } else { "beta" };
+        let why = format!(
+            "is {:e} where element \"{}\" has {:e}: an element's own damping differs from element to element; \
+             rotorbed damps the shaft with one Rayleigh pair (α M + β K), so only a pair common to every element \
+             maps (or give the rotor's [parameters] alpha and beta)",
+            other.damping[(field == "beta") as usize],
+            first.tag,
+            first.damping[(field == "beta") as usize]
+        );
+        return Err(source.error(None, Some(&table(other)), Some(field), why));
+    }
+    if first.damping[0] != 0.0 && discs > 0 {
+        let why = "is not 0 on a rotor with discs: ROSS's element α damps the shaft's mass only, rotorbed's α the \
+                   discs' too; give the elements β alone, or the rotor's [parameters] alpha";
+        return Err(source.error(None, Some(&table(first)), Some("alpha"), why.to_string()));
+    }
+    Ok(Some(first.damping))
 }
 
 fn support(t: &RossTable) -> Result<Support, RotorFileError> {
