@@ -214,6 +214,26 @@ fn viscosity_and_bearing_length_which_act_only_as_their_product_are_reported_ins
     assert!((product(&fitted.best) / product(&truth) - 1.0).abs() < 2e-3, "η L³: {:e}", product(&fitted.best));
 }
 
+/// The CSV at `from` with white noise of standard deviation `sigma` added
+/// to its `columns`, written to `to`: a measured record.
+fn with_noise(from: &Path, columns: &[&str], sigma: f64, mut noise: Noise, to: &Path) {
+    let text = std::fs::read_to_string(from).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    let names: Vec<&str> = header.split(',').collect();
+    let noisy: Vec<usize> = columns.iter().map(|c| names.iter().position(|h| h == c).unwrap()).collect();
+    let mut measured = format!("{header}\n");
+    for line in lines {
+        let mut cells: Vec<String> = line.split(',').map(str::to_string).collect();
+        for &c in &noisy {
+            cells[c] = format!("{:e}", cells[c].parse::<f64>().unwrap() + sigma * noise.normal());
+        }
+        measured.push_str(&cells.join(","));
+        measured.push('\n');
+    }
+    std::fs::write(to, measured).unwrap();
+}
+
 fn rotorbed(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_rotorbed")).args(args).output().expect("run rotorbed")
 }
@@ -245,24 +265,7 @@ fn a_runup_record_of_a_perturbed_rotor_with_noise_is_fitted_back() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     // 5 µm of white noise on disc 2's probes (about 1 % of the 1X at the
     // critical speed), as a measurement would have.
-    let text = std::fs::read_to_string(run.join("runup.csv")).unwrap();
-    let mut lines = text.lines();
-    let header = lines.next().unwrap();
-    let columns: Vec<&str> = header.split(',').collect();
-    let noisy: Vec<usize> =
-        ["disc2_x_m", "disc2_y_m"].iter().map(|c| columns.iter().position(|h| h == c).unwrap()).collect();
-    let mut noise = Noise(5);
-    let mut measured = format!("{header}\n");
-    for line in lines {
-        let mut cells: Vec<String> = line.split(',').map(str::to_string).collect();
-        for &c in &noisy {
-            let v: f64 = cells[c].parse().unwrap();
-            cells[c] = format!("{:e}", v + 5e-6 * noise.normal());
-        }
-        measured.push_str(&cells.join(","));
-        measured.push('\n');
-    }
-    std::fs::write(dir.join("measured.csv"), measured).unwrap();
+    with_noise(&run.join("runup.csv"), &["disc2_x_m", "disc2_y_m"], 5e-6, Noise(5), &dir.join("measured.csv"));
     std::fs::write(
         dir.join("obs.toml"),
         r#"
@@ -466,19 +469,7 @@ fn a_steady_records_spectrum_is_fitted_back() {
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     // 2 µm of white noise on disc 2's y.
-    let text = std::fs::read_to_string(sim.join("outputs.csv")).unwrap();
-    let mut lines = text.lines();
-    let header = lines.next().unwrap();
-    let c = header.split(',').position(|h| h == "disc2_y_m").unwrap();
-    let mut noise = Noise(9);
-    let mut measured = format!("{header}\n");
-    for line in lines {
-        let mut cells: Vec<String> = line.split(',').map(str::to_string).collect();
-        cells[c] = format!("{:e}", cells[c].parse::<f64>().unwrap() + 2e-6 * noise.normal());
-        measured.push_str(&cells.join(","));
-        measured.push('\n');
-    }
-    std::fs::write(dir.join("measured.csv"), measured).unwrap();
+    with_noise(&sim.join("outputs.csv"), &["disc2_y_m"], 2e-6, Noise(9), &dir.join("measured.csv"));
     let obs = format!(
         "[[free]]\nname = \"unbalance\"\nlower = 5e-5\nupper = 5e-4\nscale = \"log\"\n\
          [[record]]\nfile = \"{}\"\nchannels = [\"disc2_y_m\"]\nquantity = \"spectrum\"\nmax_hz = 120\nsettle = 1\nfaults = \"none\"\n\
