@@ -481,3 +481,16 @@ fn a_steady_records_spectrum_is_fitted_back() {
     assert_recovered(&fitted, &[truth], 0.01);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The observations file shown in docs/fit.md reads as it says: every field
+/// it lists is one the reader knows.
+#[test]
+fn the_observations_file_of_the_docs_reads() {
+    let doc = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/fit.md")).unwrap();
+    let block = doc.split("```toml\n").nth(1).and_then(|b| b.split("```").next()).expect("a toml block");
+    let obs = Observations::from_toml(block, Path::new(".")).unwrap();
+    assert_eq!((obs.free.len(), obs.features.len(), obs.records.len()), (1, 1, 1));
+    let r = &obs.records[0];
+    assert_eq!((r.window_revolutions, r.tolerance, r.max_hz), (8, Some(5e-6), Some(150.0)));
+    assert_eq!((obs.search.particles, obs.search.local_iterations), (16, 120));
+}
