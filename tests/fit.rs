@@ -11,6 +11,28 @@ use rotorbed::cli::fit::observations::Observations;
 use rotorbed::cli::fit::subject::Subject;
 use rotorbed::cli::fit::{features, fit, Fitted};
 
+/// The paper's viscosity free between 0.02 and 0.08 Pa·s, in its logarithm.
+const VISCOSITY: &str = r#"
+[[free]]
+name = "bearing.viscosity"
+lower = 0.02
+upper = 0.08
+scale = "log"
+"#;
+
+/// The first two forward modes at 3000 rpm, observed (values set later).
+const MODES_AT_3000: &str = r#"
+[[feature]]
+kind = "natural_frequency"
+speed_rpm = 3000
+value = 1
+[[feature]]
+kind = "natural_frequency"
+speed_rpm = 3000
+mode = 1
+value = 1
+"#;
+
 /// Standard normal deviates from a fixed seed (a linear congruential
 /// generator through Box–Muller): the same noise on every run.
 struct Noise(u64);
@@ -56,12 +78,8 @@ fn assert_recovered(fitted: &Fitted, truth: &[f64], relative: f64) {
 
 #[test]
 fn features_of_known_values_with_noise_are_fitted_back() {
-    let text = r#"
-        [[free]]
-        name = "bearing.viscosity"
-        lower = 0.02
-        upper = 0.08
-        scale = "log"
+    let text = VISCOSITY.to_string()
+        + r#"
         [[free]]
         name = "bearing.clearance"
         lower = 2e-4
@@ -72,15 +90,9 @@ fn features_of_known_values_with_noise_are_fitted_back() {
         upper = 5e-4
         scale = "log"
 
-        [[feature]]
-        kind = "natural_frequency"
-        speed_rpm = 3000
-        value = 1
-        [[feature]]
-        kind = "natural_frequency"
-        speed_rpm = 3000
-        mode = 1
-        value = 1
+        "#
+        + MODES_AT_3000
+        + r#"
         [[feature]]
         kind = "critical_speed"
         mode = 1
@@ -108,7 +120,7 @@ fn features_of_known_values_with_noise_are_fitted_back() {
         local_iterations = 90
     "#;
     let subject = Subject::paper(None).unwrap();
-    let mut obs = Observations::from_toml(text, Path::new(".")).unwrap();
+    let mut obs = Observations::from_toml(&text, Path::new(".")).unwrap();
     let truth = [0.052, 2.6e-4, 2.3e-4];
     observe(&subject, &mut obs, &truth, 0.002, &mut Noise(7));
     let fitted = fit(subject, obs, None).unwrap();
@@ -122,21 +134,16 @@ fn features_of_known_values_with_noise_are_fitted_back() {
 
 #[test]
 fn a_rotor_files_element_field_is_fitted_back() {
-    let text = r#"
+    let text = String::from(
+        r#"
         [[free]]
         name = "journal_right.viscosity"
         lower = 0.01
         upper = 0.1
         scale = "log"
-        [[feature]]
-        kind = "natural_frequency"
-        speed_rpm = 3000
-        value = 1
-        [[feature]]
-        kind = "natural_frequency"
-        speed_rpm = 3000
-        mode = 1
-        value = 1
+        "#,
+    ) + MODES_AT_3000
+        + r#"
         [search]
         particles = 6
         iterations = 4
@@ -144,7 +151,7 @@ fn a_rotor_files_element_field_is_fitted_back() {
     "#;
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("rotors/paper.toml");
     let subject = Subject::rotor(&path, None).unwrap();
-    let mut obs = Observations::from_toml(text, Path::new(".")).unwrap();
+    let mut obs = Observations::from_toml(&text, Path::new(".")).unwrap();
     let truth = [0.065];
     observe(&subject, &mut obs, &truth, 0.001, &mut Noise(11));
     let fitted = fit(subject, obs, None).unwrap();
@@ -156,26 +163,16 @@ fn viscosity_and_bearing_length_which_act_only_as_their_product_are_reported_ins
     // The short-bearing force of eqs. (10)-(12) scales as σ ∝ η L³ (the
     // diameter fixed): natural frequencies and critical speeds see η L³
     // only, never η and L apart.
-    let text = r#"
-        [[free]]
-        name = "bearing.viscosity"
-        lower = 0.02
-        upper = 0.08
-        scale = "log"
+    let text = VISCOSITY.to_string()
+        + r#"
         [[free]]
         name = "bearing.length"
         lower = 0.008
         upper = 0.0125
         scale = "log"
-        [[feature]]
-        kind = "natural_frequency"
-        speed_rpm = 3000
-        value = 1
-        [[feature]]
-        kind = "natural_frequency"
-        speed_rpm = 3000
-        mode = 1
-        value = 1
+        "#
+        + MODES_AT_3000
+        + r#"
         [[feature]]
         kind = "natural_frequency"
         speed_rpm = 5000
@@ -186,7 +183,7 @@ fn viscosity_and_bearing_length_which_act_only_as_their_product_are_reported_ins
         local_iterations = 40
     "#;
     let subject = Subject::paper(None).unwrap();
-    let mut obs = Observations::from_toml(text, Path::new(".")).unwrap();
+    let mut obs = Observations::from_toml(&text, Path::new(".")).unwrap();
     let truth = [0.05, 0.0105];
     observe(&subject, &mut obs, &truth, 0.0, &mut Noise(1));
     for f in &mut obs.features {
