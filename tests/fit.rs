@@ -55,10 +55,9 @@ impl Noise {
 fn observe(subject: &Subject, obs: &mut Observations, truth: &[f64], relative: f64, noise: &mut Noise) {
     let names: Vec<String> = obs.free.iter().map(|f| f.name.clone()).collect();
     let model = subject.model(&names, truth).unwrap();
-    let runs = features::steady_runs(&obs.features);
-    let traces = features::steady_traces(&model, &runs);
+    let shared = features::Shared::of(&model, &obs.features);
     for f in &mut obs.features {
-        let v = features::value(&model, f, &runs, &traces).unwrap();
+        let v = features::value(&model, f, &shared).unwrap();
         f.tolerance = relative * v.abs();
         f.value = v + f.tolerance * noise.normal();
     }
@@ -379,9 +378,8 @@ fn feature_value(text: &str) -> f64 {
     let subject = Subject::paper(None).unwrap();
     let obs = Observations::from_toml(&format!("{free}{text}"), Path::new(".")).unwrap();
     let model = subject.model(&["unbalance".into()], &[156e-6]).unwrap();
-    let runs = features::steady_runs(&obs.features);
-    let traces = features::steady_traces(&model, &runs);
-    features::value(&model, &obs.features[0], &runs, &traces).unwrap()
+    let shared = features::Shared::of(&model, &obs.features);
+    features::value(&model, &obs.features[0], &shared).unwrap()
 }
 
 #[test]
@@ -490,4 +488,21 @@ fn the_observations_file_of_the_docs_reads() {
     let r = &obs.records[0];
     assert_eq!((r.window_revolutions, r.tolerance, r.max_hz), (8, Some(5e-6), Some(150.0)));
     assert_eq!((obs.search.particles, obs.search.local_iterations), (16, 120));
+}
+
+/// The onset features find the onset `rotorbed campbell` brackets, and its
+/// frequency; both read from one search.
+#[test]
+fn the_onset_features_read_what_campbell_brackets() {
+    let o = rotorbed(&["campbell", "--max-rpm", "20000", "--step-rpm", "100", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let campbell: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let bracket: Vec<f64> =
+        campbell["onset"]["bracket_rpm"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    let grid = "max_rpm = 20000\nstep_rpm = 500\n";
+    let rpm = feature_value(&format!("[[feature]]\nkind = \"stability_onset\"\nvalue = 14000\n{grid}"));
+    assert!(bracket[0] <= rpm && rpm <= bracket[1], "onset {rpm} rpm, campbell's bracket {bracket:?}");
+    let hz = feature_value(&format!("[[feature]]\nkind = \"onset_frequency\"\nvalue = 60\n{grid}"));
+    let want = campbell["onset"]["frequency_hz"].as_f64().unwrap();
+    assert!((hz - want).abs() < 0.05, "{hz} Hz, campbell's {want} Hz");
 }

@@ -74,7 +74,7 @@ impl Cluster {
             std::fs::copy(p, bundle.join("params.toml")).map_err(io("cannot copy the parameter file"))?;
             arguments.extend(["--params".into(), "params.toml".into()]);
         }
-        let helper = std::env::temp_dir().join(format!("rotorbed-dask-fit-{}.py", std::process::id()));
+        let helper = bundle.join("dask_fit.py");
         std::fs::write(&helper, HELPER).map_err(io("cannot write the helper"))?;
         let arguments = serde_json::to_string(&arguments).map_err(|e| e.to_string())?;
         let mut child = Command::new(python)
@@ -155,7 +155,6 @@ impl Drop for Cluster {
         helper.stdin.take();
         let _ = helper.child.wait();
         let _ = std::fs::remove_dir_all(&self.bundle);
-        let _ = std::fs::remove_file(std::env::temp_dir().join(format!("rotorbed-dask-fit-{}.py", std::process::id())));
     }
 }
 

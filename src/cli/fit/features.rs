@@ -61,18 +61,52 @@ pub fn steady_trace(model: &Model, s: &Steady) -> Result<Trace, CliError> {
         .map_err(|e| format!("steady run at {} rpm: {e}", s.speed_rpm))
 }
 
-/// The steady runs of `runs`, in parallel.
-pub fn steady_traces(model: &Model, runs: &[Steady]) -> Vec<Result<Trace, CliError>> {
-    runs.par_iter().map(|s| steady_trace(model, s)).collect()
+/// The onset of instability (rpm) and the frequency there (Hz), if any.
+type Onset = Option<(f64, f64)>;
+
+/// What the features of one evaluation share, each made once: the steady
+/// runs (in parallel) and the onsets of instability (a `stability_onset`
+/// and an `onset_frequency` on one grid are one search).
+pub struct Shared {
+    runs: Vec<Steady>,
+    traces: Vec<Result<Trace, CliError>>,
+    onsets: Vec<((f64, f64), Result<Onset, CliError>)>,
 }
 
-/// The model's value of feature `f`, with the steady runs `traces` of the
-/// list `runs`.
-pub fn value(model: &Model, f: &Feature, runs: &[Steady], traces: &[Result<Trace, CliError>]) -> Result<f64, CliError> {
-    let trace = |s: &Steady| -> Result<&Trace, CliError> {
-        let i = runs.iter().position(|r| r == s).expect("steady_runs lists every run");
-        traces[i].as_ref().map_err(Clone::clone)
-    };
+impl Shared {
+    /// What `features` of `model` share.
+    pub fn of(model: &Model, features: &[Feature]) -> Self {
+        let runs = steady_runs(features);
+        let traces = runs.par_iter().map(|s| steady_trace(model, s)).collect();
+        let mut grids: Vec<(f64, f64)> = Vec::new();
+        for f in features {
+            if let FeatureKind::StabilityOnset { max_rpm, step_rpm }
+            | FeatureKind::OnsetFrequency { max_rpm, step_rpm } = f.kind
+            {
+                if !grids.contains(&(max_rpm, step_rpm)) {
+                    grids.push((max_rpm, step_rpm));
+                }
+            }
+        }
+        let onsets = grids.into_iter().map(|g| (g, onset(model, g.0, g.1))).collect();
+        Self { runs, traces, onsets }
+    }
+
+    fn trace(&self, s: &Steady) -> Result<&Trace, CliError> {
+        let i = self.runs.iter().position(|r| r == s).expect("steady_runs lists every run");
+        self.traces[i].as_ref().map_err(Clone::clone)
+    }
+
+    fn onset(&self, max_rpm: f64, step_rpm: f64) -> Result<Onset, CliError> {
+        let (_, o) = self.onsets.iter().find(|(g, _)| *g == (max_rpm, step_rpm)).expect("Shared::of lists every grid");
+        o.clone()
+    }
+}
+
+/// The model's value of feature `f`, with what the evaluation's features
+/// share.
+pub fn value(model: &Model, f: &Feature, shared: &Shared) -> Result<f64, CliError> {
+    let trace = |s: &Steady| shared.trace(s);
     match &f.kind {
         FeatureKind::NaturalFrequency { speed_rpm, mode, whirl } => {
             let modes = model.modes(*speed_rpm)?;
@@ -97,9 +131,10 @@ pub fn value(model: &Model, f: &Feature, runs: &[Steady], traces: &[Result<Trace
             Ok(found.map_or(*max_rpm, |c| c.rpm))
         }
         FeatureKind::StabilityOnset { max_rpm, step_rpm } => {
-            Ok(onset(model, *max_rpm, *step_rpm)?.map_or(*max_rpm, |o| o.0))
+            Ok(shared.onset(*max_rpm, *step_rpm)?.map_or(*max_rpm, |o| o.0))
         }
-        FeatureKind::OnsetFrequency { max_rpm, step_rpm } => onset(model, *max_rpm, *step_rpm)?
+        FeatureKind::OnsetFrequency { max_rpm, step_rpm } => shared
+            .onset(*max_rpm, *step_rpm)?
             .map(|o| o.1)
             .ok_or_else(|| format!("the linearised rotor is stable up to {max_rpm} rpm: no onset, no frequency")),
         FeatureKind::Amplitude { run, channel, order } => {
@@ -203,7 +238,7 @@ const ONSET_BISECTIONS: usize = 12;
 /// mode's damping ratio turns from positive to not, narrowed by bisection,
 /// then the damping ratio's zero interpolated linearly within the final
 /// bracket (so that the onset moves continuously with the parameters).
-fn onset(model: &Model, max_rpm: f64, step_rpm: f64) -> Result<Option<(f64, f64)>, CliError> {
+fn onset(model: &Model, max_rpm: f64, step_rpm: f64) -> Result<Onset, CliError> {
     let zeta = |rpm: f64| -> Result<Option<WhirlingMode>, CliError> { Ok(least_damped_forward(&model.modes(rpm)?)) };
     let grid: Vec<(f64, Option<WhirlingMode>)> =
         diagram(model, max_rpm, step_rpm)?.into_iter().map(|(r, m)| (r, least_damped_forward(&m))).collect();

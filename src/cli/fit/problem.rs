@@ -14,8 +14,8 @@ use rayon::prelude::*;
 
 use super::super::CliError;
 use super::dask::Cluster;
-use super::features::{self, steady_runs, steady_traces};
-use super::observations::{FeatureKind, Observations, Quantity, Steady};
+use super::features::{self, Shared};
+use super::observations::{FeatureKind, Observations, Quantity};
 use super::record::{self, Measured};
 use super::subject::{Model, Subject};
 
@@ -85,7 +85,6 @@ pub struct Problem {
     pub observations: Observations,
     /// The measured records, read.
     pub measured: Vec<Measured>,
-    runs: Vec<Steady>,
     stage: Mutex<Stage>,
     log: Mutex<Vec<Evaluation>>,
     cluster: Option<Cluster>,
@@ -125,12 +124,10 @@ impl Problem {
             }
         }
         let measured = observations.records.iter().map(record::read).collect::<Result<Vec<_>, _>>()?;
-        let runs = steady_runs(&observations.features);
         Ok(Self {
             subject,
             observations,
             measured,
-            runs,
             stage: Mutex::new(Stage::Global),
             log: Mutex::new(Vec::new()),
             cluster: None,
@@ -168,10 +165,7 @@ impl Problem {
     /// Each observation's part of the objective at `values`.
     pub fn parts(&self, values: &[f64]) -> Vec<Part> {
         let model = self.model(values);
-        let traces = match &model {
-            Ok(m) => steady_traces(m, &self.runs),
-            Err(_) => Vec::new(),
-        };
+        let shared = model.as_ref().map_err(Clone::clone).map(|m| (m, Shared::of(m, &self.observations.features)));
         let mut parts = Vec::new();
         for f in &self.observations.features {
             let mut part = Part {
@@ -182,7 +176,7 @@ impl Problem {
                 residuals: vec![PENALTY * f.weight.sqrt()],
                 failure: None,
             };
-            let value = model.as_ref().map_err(Clone::clone).and_then(|m| features::value(m, f, &self.runs, &traces));
+            let value = shared.as_ref().map_err(Clone::clone).and_then(|(m, shared)| features::value(m, f, shared));
             match value.and_then(|v| if v.is_finite() { Ok(v) } else { Err(format!("the model's value is {v}")) }) {
                 Ok(v) => {
                     part.model = Some(v);

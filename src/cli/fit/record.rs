@@ -185,6 +185,17 @@ pub fn simulate(model: &Model, m: &Measured) -> Result<Trace, CliError> {
         .map_err(|e| format!("record {}: {e}", r.label))
 }
 
+/// A compared point's standard uncertainty: the record's tolerance, or 1 %
+/// of the largest of the measured `amplitudes` (never 0).
+fn uncertainty(r: &Record, amplitudes: impl Iterator<Item = f64>) -> f64 {
+    let sigma = r.tolerance.unwrap_or_else(|| 0.01 * amplitudes.fold(0.0, f64::max));
+    if sigma > 0.0 {
+        sigma
+    } else {
+        f64::MIN_POSITIVE
+    }
+}
+
 /// The residuals of the model's run `trace` against the measured record:
 /// for each channel, order and window, `(Z_model − Z_measured) / σ`
 /// (both parts of the complex difference for a vector; the difference of
@@ -198,16 +209,14 @@ pub fn residuals(m: &Measured, trace: &Trace) -> Result<Vec<f64>, CliError> {
     if r.quantity == Quantity::Spectrum {
         for (channel, measured) in r.channels.iter().zip(&m.spectra) {
             let modelled = spectrum_of(m, trace.channel(channel)?);
-            let sigma = r.tolerance.unwrap_or_else(|| 0.01 * measured.iter().fold(0.0, |a: f64, b| a.max(*b)));
-            let sigma = if sigma > 0.0 { sigma } else { f64::MIN_POSITIVE };
+            let sigma = uncertainty(r, measured.iter().copied());
             out.extend(measured.iter().zip(&modelled).map(|(a, b)| (b - a) / sigma));
         }
     }
     for (channel, measured) in r.channels.iter().zip(&m.tracks) {
         let modelled = tracks_of(m, trace.channel(channel)?);
         for (meas, sim) in measured.iter().zip(&modelled) {
-            let sigma = r.tolerance.unwrap_or_else(|| 0.01 * meas.vectors.iter().map(|z| z.norm()).fold(0.0, f64::max));
-            let sigma = if sigma > 0.0 { sigma } else { f64::MIN_POSITIVE };
+            let sigma = uncertainty(r, meas.vectors.iter().map(|z| z.norm()));
             for (zm, zs) in meas.vectors.iter().zip(&sim.vectors) {
                 match r.quantity {
                     Quantity::Vector => {
