@@ -9,13 +9,8 @@ use std::process::Command;
 
 use rotorbed::signal::{order_vector_in_angle_window, unwrap_angle};
 
-fn csv(path: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let mut lines = text.lines();
-    let header = lines.next().unwrap().split(',').map(String::from).collect();
-    let rows = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
-    (header, rows)
-}
+mod common;
+use common::csv;
 
 fn rotorbed(args: &[&str]) {
     let out = Command::new(env!("CARGO_BIN_EXE_rotorbed")).args(args).output().unwrap();
