@@ -24,7 +24,7 @@
 use std::fmt::Write as _;
 use std::{env, fs, path::PathBuf, process};
 
-use rotorbed_core::image::{Image, ImageError, Writer};
+use rotorbed_core::image::{Image, ImageError, Writer, SHAFT_MATRICES};
 use rotorbed_core::layout::{BearingLaw, Capacities, CasingCentre, Layout};
 use rotorbed_core::params::{BOOLEAN_PARAMETERS, REAL_PARAMETERS};
 use rotorbed_core::{cases, Parameters, RotorModel, Simulator};
@@ -174,8 +174,8 @@ fn generated(image: &Image, shaft: &[f64], discs: [usize; 4], path: &std::path::
         image.layout.probes.len().max(1)
     );
     let _ = writeln!(w, "/// The simulator of the rotor.\npub type Sim = Simulator<N, H, NL>;");
-    // The shaft: M_h, K_h, G_h column-major (nalgebra's ArrayStorage holds
-    // columns), then the weight per g, the Rayleigh ω, I_p.
+    // The shaft: M_h, K_h, G_h, C_e column-major (nalgebra's ArrayStorage
+    // holds columns), then the weight per g, the Rayleigh ω, I_p.
     let matrix = |m: usize| {
         let columns: Vec<String> = (0..h)
             .map(|j| {
@@ -185,17 +185,19 @@ fn generated(image: &Image, shaft: &[f64], discs: [usize; 4], path: &std::path::
             .collect();
         format!("SMatrix::from_array_storage(ArrayStorage([{}]))", columns.join(",\n        "))
     };
-    let tail = &shaft[3 * h * h..];
+    let tail = &shaft[SHAFT_MATRICES * h * h..];
     let weight: Vec<String> = tail[..h].iter().map(|&v| bits(v)).collect();
     let _ = writeln!(
         w,
-        "/// The reduced shaft, one plane's matrices (kg, N/m, kg·m²), in flash.\n\
+        "/// The reduced shaft, one plane's matrices (kg, N/m, kg·m², N·s/m), in flash.\n\
          pub static MODEL: RotorModel<H> = RotorModel {{\n    mass: {},\n    stiffness: {},\n    gyroscopic: {},\n    \
+         element_damping: {},\n    \
          weight_per_g: SVector::from_array_storage(ArrayStorage([[{}]])),\n    rayleigh_omega: [{}, {}],\n    \
          polar_inertia: {},\n    disc1: [{}, {}],\n    disc2: [{}, {}],\n}};",
         matrix(0),
         matrix(1),
         matrix(2),
+        matrix(3),
         weight.join(", "),
         bits(tail[h]),
         bits(tail[h + 1]),

@@ -28,11 +28,13 @@ RPM = math.pi / 30.0
 # and rotors on pedestals (written as point masses on supports, the bearings
 # linked to them): films on two pedestals (one bolt loose: left out, the
 # pedestal on its linear support) and the imported ROSS pedestal fixture;
-# a section of two layers (written as two elements at one n).
+# a section of two layers (written as two elements at one n); elements
+# with damping pairs of their own that differ (written element by element).
 ROTORS = [ROOT / "rotors" / "overhung.toml", ROOT / "rotors" / "ross-example.toml",
           ROOT / "tests" / "fixtures" / "ross" / "rotor_example.toml", ROOT / "rotors" / "loose-left.toml",
           ROOT / "tests" / "fixtures" / "ross" / "pedestal_support.toml",
-          ROOT / "tests" / "fixtures" / "ross" / "sleeved_shaft.toml"]
+          ROOT / "tests" / "fixtures" / "ross" / "sleeved_shaft.toml",
+          ROOT / "tests" / "fixtures" / "ross" / "element_damping_varied.toml"]
 SPEEDS_RPM = [1000.0, 3000.0, 6000.0]
 
 

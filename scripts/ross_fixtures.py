@@ -31,6 +31,10 @@ Rotors (the <name> of each file):
   element_damping             built below: rotor_example() with each shaft
                               element's own damping (beta = 2e-4 s, alpha 0)
                               in place of a global pair
+  element_damping_varied      built below: sleeved_shaft() with a damping
+                              pair of its own on every element and sleeve,
+                              differing from element to element (alpha up to
+                              6 1/s, beta 5e-5 to 2e-4 s): non-proportional
 
 Files, for each rotor:
   <name>.toml        rotor.save(path) exactly as ROSS writes it;
@@ -260,6 +264,23 @@ def element_damping():
     return rs.Rotor(shaft, rotor.disk_elements, rotor.bearing_elements)
 
 
+def element_damping_varied():
+    """sleeved_shaft() with each element's own (alpha, beta), differing
+    from element to element and on the sleeves: ROSS sums alpha_e M_e +
+    beta_e K_e over the shaft elements, its discs undamped, a damping no
+    one Rayleigh pair of the rotor is."""
+    rotor = sleeved_shaft()
+    pairs = [(0.0, 5.0e-5), (3.0, 1.0e-4), (6.0, 2.0e-4), (0.0, 2.0e-4), (3.0, 5.0e-5), (6.0, 1.0e-4)]
+    sleeve = {2: (0.0, 2.0e-4), 3: (6.0, 5.0e-5)}
+    shaft = []
+    for e in rotor.shaft_elements:
+        alpha, beta = sleeve[e.n] if e.material.name == "Aluminium" else pairs[e.n]
+        shaft.append(rs.ShaftElement(n=e.n, L=e.L, idl=e.idl, odl=e.odl, idr=e.idr, odr=e.odr,
+                                     material=e.material, shear_effects=True, rotary_inertia=True,
+                                     gyroscopic=True, alpha=alpha, beta=beta))
+    return rs.Rotor(shaft, rotor.disk_elements, rotor.bearing_elements)
+
+
 ROTORS = {
     "rotor_example": rs.rotor_example,
     "rotor_example_with_damping": rs.rotor_example_with_damping,
@@ -267,6 +288,7 @@ ROTORS = {
     "pedestal_support": pedestal_support,
     "sleeved_shaft": sleeved_shaft,
     "element_damping": element_damping,
+    "element_damping_varied": element_damping_varied,
 }
 
 

@@ -77,6 +77,7 @@ struct Shaft<'a> {
     mass: &'a DMatrix<f64>,
     stiffness: &'a DMatrix<f64>,
     gyroscopic: &'a DMatrix<f64>,
+    element_damping: &'a DMatrix<f64>,
     weight_per_g: &'a DVector<f64>,
     /// Each pair's x-plane and y-plane coordinate and the y one's sign.
     pairs: Vec<(usize, usize, f64)>,
@@ -92,6 +93,7 @@ fn reduced_shaft<'a>(rotor: &Rotor, red: &'a Reduction) -> Shaft<'a> {
         mass: &red.mass,
         stiffness: &red.stiffness,
         gyroscopic: &red.gyroscopic,
+        element_damping: &red.element_damping,
         weight_per_g: &red.weight_per_g,
         pairs: (0..red.len() / 2).map(|i| (2 * i, 2 * i + 1, 1.0)).collect(),
         node_pair: (0..rotor.n_nodes()).map(|n| boundary.iter().position(|&b| b == n)).collect(),
@@ -119,6 +121,7 @@ fn full_shaft<'a>(rotor: &Rotor, full: &'a FullShaft) -> Shaft<'a> {
         mass: &full.mass,
         stiffness: &full.stiffness,
         gyroscopic: &full.gyroscopic,
+        element_damping: &full.element_damping,
         weight_per_g: &full.weight_per_g,
         pairs,
         node_pair,
@@ -217,6 +220,7 @@ fn build<const HM: usize>(
         mass: SMatrix::<f64, HM, HM>::identity(),
         stiffness: SMatrix::<f64, HM, HM>::identity(),
         gyroscopic: SMatrix::zeros(),
+        element_damping: SMatrix::zeros(),
         weight_per_g: SVector::zeros(),
         rayleigh_omega: full.rayleigh_omega(),
         polar_inertia: polar_inertia(rotor),
@@ -225,14 +229,18 @@ fn build<const HM: usize>(
     });
     let scale = shaft.stiffness.amax().max(shaft.mass.amax()).max(shaft.gyroscopic.amax());
     let same = |a: f64, b: f64| (a - b).abs() <= 1e-9 * scale;
+    let damping_scale = shaft.element_damping.amax();
+    let same_damping = |a: f64, b: f64| (a - b).abs() <= 1e-9 * damping_scale;
     for (i, &(xi, yi, si)) in shaft.pairs.iter().enumerate() {
         for (j, &(xj, yj, sj)) in shaft.pairs.iter().enumerate() {
             let (a, b) = (slot(i), slot(j));
             model.mass[(a, b)] = shaft.mass[(xi, xj)];
             model.stiffness[(a, b)] = shaft.stiffness[(xi, xj)];
             model.gyroscopic[(a, b)] = sj * shaft.gyroscopic[(xi, yj)];
+            model.element_damping[(a, b)] = shaft.element_damping[(xi, xj)];
             let isotropic = same(si * sj * shaft.mass[(yi, yj)], shaft.mass[(xi, xj)])
                 && same(si * sj * shaft.stiffness[(yi, yj)], shaft.stiffness[(xi, xj)])
+                && same_damping(si * sj * shaft.element_damping[(yi, yj)], shaft.element_damping[(xi, xj)])
                 && same(si * shaft.gyroscopic[(yi, xj)], -sj * shaft.gyroscopic[(xi, yj)]);
             if !isotropic {
                 return Err("the shaft is not isotropic (its planes differ)".into());
@@ -457,7 +465,7 @@ pub fn image(rotor: &Rotor, run: &Parameters, sizes: ImageSizes) -> Result<Vec<u
     let mut w = rotorbed_core::image::Writer::new(&mut out);
     w.header(pairs);
     let m = model.rotor;
-    let matrices = [&m.mass, &m.stiffness, &m.gyroscopic];
+    let matrices = [&m.mass, &m.stiffness, &m.gyroscopic, &m.element_damping];
     w.shaft_entries(pairs, |k, i, j| matrices[k][(i, j)], |i| m.weight_per_g[i], m.rayleigh_omega, m.polar_inertia);
     w.layout(&model.layout);
     w.parameters(&model.params);

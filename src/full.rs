@@ -23,6 +23,9 @@ pub struct FullShaft {
     pub stiffness: DMatrix<f64>,
     /// `G`, skew-symmetric.
     pub gyroscopic: DMatrix<f64>,
+    /// The elements' own damping `C_e = Σ (α_e M_e + β_e K_e)`, N·s/m, on
+    /// top of the rotor's Rayleigh pair (zero where no element has any).
+    pub element_damping: DMatrix<f64>,
     /// Consistent nodal load of the weight for g = 1 m/s² (in −y).
     pub weight_per_g: DVector<f64>,
     /// The bearings' nodes (0-based): where the reference supports of the
@@ -70,6 +73,18 @@ impl FullShaft {
             }
             weight_per_g[first + 1] -= disc.element.mass;
         }
+        // Each element's (and layer's) own pair on its own matrices.
+        let mut element_damping = DMatrix::zeros(n, n);
+        for (e, element, [alpha, beta]) in rotor.damped_layers() {
+            if [alpha, beta] != [0.0; 2] {
+                let (m, k) = (element.mass(), element.stiffness());
+                for i in 0..8 {
+                    for j in 0..8 {
+                        element_damping[(4 * e + i, 4 * e + j)] += alpha * m[(i, j)] + beta * k[(i, j)];
+                    }
+                }
+            }
+        }
         let rayleigh_support_stiffness = match rotor.damping {
             Damping::Rayleigh { support_stiffness, .. } => support_stiffness,
             Damping::Coefficients { .. } => 1e9,
@@ -78,6 +93,7 @@ impl FullShaft {
             mass,
             stiffness: assembled(ShaftMatrix::Stiffness),
             gyroscopic,
+            element_damping,
             weight_per_g,
             support_nodes: rotor.bearings.iter().map(|b| b.node).collect(),
             rayleigh_support_stiffness,
@@ -173,6 +189,7 @@ impl FullShaft {
             mass: nalgebra::SMatrix::zeros(),
             stiffness: nalgebra::SMatrix::zeros(),
             gyroscopic: nalgebra::SMatrix::zeros(),
+            element_damping: nalgebra::SMatrix::zeros(),
             weight_per_g: nalgebra::SVector::zeros(),
             rayleigh_omega: self.rayleigh_omega(),
             polar_inertia: rotorbed_core::forces::drive_torque::SHAFT_POLAR_INERTIA,
@@ -185,7 +202,12 @@ impl FullShaft {
             model.weight_per_g[p] = sp * self.weight_per_g[yp];
             same(self.weight_per_g[xp], 0.0, "horizontal weight");
             for (q, [(xq, _), (yq, sq)]) in pairs.iter().copied().enumerate() {
-                for (m, full) in [(&mut model.mass, &self.mass), (&mut model.stiffness, &self.stiffness)] {
+                let matrices = [
+                    (&mut model.mass, &self.mass),
+                    (&mut model.stiffness, &self.stiffness),
+                    (&mut model.element_damping, &self.element_damping),
+                ];
+                for (m, full) in matrices {
                     m[(p, q)] = full[(xp, xq)];
                     same(sp * sq * full[(yp, yq)], full[(xp, xq)], "isotropy");
                     same(full[(xp, yq)], 0.0, "planes uncoupled");

@@ -78,13 +78,14 @@ impl LinearModel {
             }
             Damping::Coefficients { alpha, beta } => (alpha, beta),
         };
-        let (m, k, g, weight_per_g, node_x, interface_hz) = match order {
+        let (m, k, g, ce, weight_per_g, node_x, interface_hz) = match order {
             Order::Full => {
                 let node_x = (0..rotor.n_nodes()).map(|n| Some(4 * n)).collect();
                 (
                     full.mass.clone(),
                     full.stiffness.clone(),
                     full.gyroscopic.clone(),
+                    full.element_damping.clone(),
                     full.weight_per_g.clone(),
                     node_x,
                     None,
@@ -96,10 +97,11 @@ impl LinearModel {
                 let node_x =
                     (0..rotor.n_nodes()).map(|n| boundary.iter().position(|&b| b == n).map(|p| 2 * p)).collect();
                 let top = red.interface_frequencies_hz.last().copied();
-                (red.mass, red.stiffness, red.gyroscopic, red.weight_per_g, node_x, top)
+                (red.mass, red.stiffness, red.gyroscopic, red.element_damping, red.weight_per_g, node_x, top)
             }
         };
-        let c = &m * alpha + &k * beta;
+        // The Rayleigh pair and the elements' own damping (paper eq. (8)).
+        let c = &m * alpha + &k * beta + ce;
         let n_shaft = m.nrows();
         Self { rotor: rotor.clone(), shaft: Matrices { m, c, g, k }, weight_per_g, node_x, interface_hz, n_shaft }
     }

@@ -9,7 +9,8 @@
 //!
 //! where the columns of `Φ` are the lowest interior modes with the boundary
 //! held (`K_ii φ = ω² M_ii φ`, mass-normalised). The reduced matrices are
-//! `Tᵀ M T`, `Tᵀ K T`, `Tᵀ G T` and the load `Tᵀ f`. The static modes make
+//! `Tᵀ M T`, `Tᵀ K T`, `Tᵀ G T`, the elements' own damping `Tᵀ C_e T` and
+//! the load `Tᵀ f`. The static modes make
 //! the reduction exact for static loads at the boundary; the normal modes
 //! carry the interior's dynamics up to the frequency of the last one kept.
 
@@ -39,6 +40,8 @@ pub struct Reduction {
     pub stiffness: DMatrix<f64>,
     /// Reduced gyroscopic matrix.
     pub gyroscopic: DMatrix<f64>,
+    /// Reduced elements' own damping `TᵀC_eT`.
+    pub element_damping: DMatrix<f64>,
     /// Reduced weight per unit gravity.
     pub weight_per_g: DVector<f64>,
     /// Natural frequencies of the kept fixed-interface modes, Hz.
@@ -136,6 +139,7 @@ impl Reduction {
             mass: sym(project(&shaft.mass)),
             stiffness: sym(project(&shaft.stiffness)),
             gyroscopic: skew(project(&shaft.gyroscopic)),
+            element_damping: sym(project(&shaft.element_damping)),
             weight_per_g: t.transpose() * &shaft.weight_per_g,
             interface_frequencies_hz: values,
             transform: t,

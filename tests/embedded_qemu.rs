@@ -417,9 +417,10 @@ fn state_hex(s: &OverhungSimulator) -> String {
 }
 
 /// The firmware built from a model image (rotors/overhung.toml at its own
-/// sizes, `ROTORBED_IMAGE`) gives the host's numbers bit for bit: every
-/// reading after every step of its three runs and the final states, on
-/// both cores.
+/// sizes, `ROTORBED_IMAGE`, with a damping pair of its own on each shaft
+/// element: the image's `C_e` and the step's term of it) gives the host's
+/// numbers bit for bit: every reading after every step of its three runs
+/// and the final states, on both cores.
 #[test]
 fn firmware_of_a_model_image_matches_host_bit_for_bit() {
     let required = std::env::var("ROTORBED_REQUIRE_QEMU").is_ok_and(|v| v == "1");
@@ -432,7 +433,10 @@ fn firmware_of_a_model_image_matches_host_bit_for_bit() {
         return;
     }
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let rotor = Rotor::from_file(&root.join("rotors/overhung.toml")).expect("the overhung rotor");
+    let mut rotor = Rotor::from_file(&root.join("rotors/overhung.toml")).expect("the overhung rotor");
+    for (i, e) in rotor.elements.iter_mut().enumerate() {
+        e.damping = [2.0 * (i % 3) as f64, 1e-4 * (1 + i % 2) as f64];
+    }
     let bytes = image(&rotor, &Parameters::default(), ImageSizes::Exact).expect("its image");
     let path = embedded_dir().join("target").join("overhung-test.img");
     std::fs::create_dir_all(path.parent().unwrap()).unwrap();
@@ -443,6 +447,7 @@ fn firmware_of_a_model_image_matches_host_bit_for_bit() {
     assert_eq!((2 * (decoded.pairs + decoded.layout.pedestals.len()), decoded.pairs, 2 * p), (n, h, nl));
     let mut shaft = Box::new(RotorModel::<{ OVERHUNG.1 }>::ZERO);
     decoded.shaft_into(&mut shaft).expect("the shaft");
+    assert!(shaft.element_damping.amax() > 0.0, "the image has the elements' own damping");
     let shaft: &'static RotorModel<{ OVERHUNG.1 }> = Box::leak(shaft);
     for v in &VARIANTS {
         // (The M7's at opt-level "s", as measure.py's --m7-opt-level s: with

@@ -126,7 +126,9 @@ fn every_rotor_runs_with_its_faults() {
 /// nonlinear films, stepped in time) is the linear model's synchronous
 /// unbalance response (the films linearised at the static equilibrium,
 /// solved in frequency): two independent computations of the same motion,
-/// which agree as far as the small orbit keeps the films linear.
+/// which agree as far as the small orbit keeps the films linear. The
+/// overhung rotor once more with its elements' own, differing damping
+/// (in the time step `C_e`'s own term; in frequency `C = αM + βK + C_e`).
 #[test]
 fn every_rotors_faults_off_1x_is_its_linear_unbalance_response() {
     use nalgebra::{Complex, DVector};
@@ -135,12 +137,16 @@ fn every_rotors_faults_off_1x_is_its_linear_unbalance_response() {
     with_big_stack(|| {
         for (name, rpm) in [
             ("overhung.toml", 2950.0),
+            ("overhung.toml, elements' own damping", 2950.0),
             ("three-bearing.toml", 3000.0),
             ("loose-left.toml", 1500.0),
             ("ross-example.toml", 1000.0),
             ("paper.toml", 1000.0),
         ] {
-            let mut r = rotor(name);
+            let mut r = match name.split_once(", ") {
+                Some((file, _)) => with_element_damping(rotor(file)),
+                None => rotor(name),
+            };
             r.rubs.iter_mut().for_each(|rub| rub.enabled = false);
             r.pedestals.iter_mut().filter_map(|p| p.looseness.as_mut()).for_each(|l| l.enabled = false);
             let speed = rpm * RPM;
@@ -191,5 +197,58 @@ fn every_rotors_faults_off_1x_is_its_linear_unbalance_response() {
                 }
             }
         }
+    });
+}
+
+/// `rotor` with a damping pair of its own on every shaft element, differing
+/// from element to element (non-proportional: no one Rayleigh pair).
+fn with_element_damping(mut r: Rotor) -> Rotor {
+    let pairs = [[0.0, 2e-4], [20.0, 1e-3], [40.0, 5e-4]];
+    for (i, e) in r.elements.iter_mut().enumerate() {
+        e.damping = pairs[i % pairs.len()];
+    }
+    r
+}
+
+/// A shaft whose elements have their own, differing damping `C_e` (the
+/// step's extra term `(1 − a₁β/c_K) Vᵀ(C_e y)`, `A = c_M M + c_K K + a₁C_e`)
+/// follows the reference step, which factorises the dense operator with
+/// `C = αM + βK + C_e` assembled: within 1e-12 m on every probe (measured
+/// 4e-16 m) through a run-up of the overhung rotor, rub off, from 1500 to
+/// 2950 rpm in half a second, where the elements' damping moves the probes
+/// by 4e-7 m.
+#[test]
+fn the_elements_own_damping_steps_as_the_reference_step() {
+    use rotorbed_core::Reference;
+    with_big_stack(|| {
+        let (dt, n, from, to) = (1.0 / 3200.0, 1600, 1500.0 * RPM, 2950.0 * RPM);
+        let run = |r: &Rotor, reference: bool| -> Vec<[f64; 2]> {
+            let mut p = Parameters::default();
+            p.initial_speed = from;
+            let mut sim = core_model(r, &p).unwrap().simulator().unwrap();
+            let mut stepper = reference.then(|| Reference::new(&sim));
+            let mut probes = Vec::new();
+            for k in 1..=n {
+                let speed = from + (to - from) * k as f64 / n as f64;
+                match stepper.as_mut() {
+                    Some(s) => s.step(&mut sim, dt, speed).unwrap(),
+                    None => sim.step(dt, speed).unwrap(),
+                }
+                probes.extend(sim.readings().probes.iter().copied());
+            }
+            probes
+        };
+        let worst = |a: &[[f64; 2]], b: &[[f64; 2]]| {
+            a.iter().zip(b).map(|(a, b)| (a[0] - b[0]).abs().max((a[1] - b[1]).abs())).fold(0.0, f64::max)
+        };
+        let mut healthy = rotor("overhung.toml");
+        healthy.rubs.iter_mut().for_each(|rub| rub.enabled = false);
+        let damped = with_element_damping(healthy.clone());
+        let lean = run(&damped, false);
+        let agreement = worst(&lean, &run(&damped, true));
+        let effect = worst(&lean, &run(&healthy, false));
+        eprintln!("element damping: lean vs reference {agreement:.2e} m; its effect on the probes {effect:.2e} m");
+        assert!(agreement < 1e-12, "the step differs from the reference by {agreement:e} m");
+        assert!(effect > 1e-8, "the elements' damping changes the run by {effect:e} m only: no test of it");
     });
 }

@@ -28,12 +28,17 @@ fn run() -> Parameters {
 
 /// Every rotor's padded image, decoded, builds the simulator `core_model`
 /// builds (the same shaft, layout and parameters) and steps bit for bit as
-/// it does through a run-up with both faults.
+/// it does through a run-up with both faults; also the overhung rotor with
+/// a damping pair of its own on each shaft element (the image's `C_e`).
 #[test]
 fn a_padded_image_runs_as_the_model_it_was_written_from() {
     with_big_stack(|| {
-        for name in ["paper.toml", "overhung.toml", "three-bearing.toml", "loose-left.toml"] {
-            let r = rotor(name);
+        let mut damped = rotor("overhung.toml");
+        for (i, e) in damped.elements.iter_mut().enumerate() {
+            e.damping = [2.0 * (i % 3) as f64, 1e-4 * (1 + i % 2) as f64];
+        }
+        let rotors = ["paper.toml", "overhung.toml", "three-bearing.toml", "loose-left.toml"].map(|n| (n, rotor(n)));
+        for (name, r) in rotors.into_iter().chain([("overhung.toml, elements' own damping", damped)]) {
             let direct = core_model(&r, &run()).unwrap();
             let bytes = image(&r, &run(), ImageSizes::Padded).unwrap();
             let decoded = Image::decode(&bytes).unwrap_or_else(|e| panic!("{name}: {e}"));
@@ -41,8 +46,12 @@ fn a_padded_image_runs_as_the_model_it_was_written_from() {
             assert_eq!(decoded.parameters, direct.params, "{name}");
             let mut shaft = Box::new(RotorModel::<H_MAX> { ..*direct.rotor });
             shaft.mass.fill(f64::NAN);
+            shaft.element_damping.fill(f64::NAN);
             decoded.shaft_into(&mut shaft).unwrap();
             assert!(shaft.mass == direct.rotor.mass && shaft.gyroscopic == direct.rotor.gyroscopic, "{name}");
+            assert!(shaft.element_damping == direct.rotor.element_damping, "{name}");
+            let own = name.contains("own damping");
+            assert_eq!(shaft.element_damping.amax() > 0.0, own, "{name}");
             let shaft: &'static RotorModel<H_MAX> = Box::leak(shaft);
             let mut a = direct.simulator().unwrap();
             let mut b = Box::new(GeneralSimulator::with_layout(decoded.parameters, shaft, decoded.layout).unwrap());

@@ -50,11 +50,16 @@ fn log_decrement(zeta: f64) -> f64 {
 /// each speed of the fixture, up to `max` rad/s: (frequency, log decrement
 /// miss over its tolerance max(5 %, 0.01)).
 fn agreement(name: &str, model: &str, max: f64) -> (f64, f64) {
+    agreement_of(&fixture(&format!("{name}.toml")), name, model, max)
+}
+
+/// [`agreement`] of the rotor `file` with the fixture `name`'s modes.
+fn agreement_of(file: &Path, name: &str, model: &str, max: f64) -> (f64, f64) {
     let modal = json(&format!("{name}.modal.json"));
     let (mut worst_f, mut worst_d) = (0.0f64, 0.0f64);
     for s in modal["speeds"].as_array().unwrap() {
         let speed = s["speed"].as_f64().unwrap();
-        let ours = modes(&fixture(&format!("{name}.toml")), model, speed);
+        let ours = modes(file, model, speed);
         let theirs =
             s["lateral_modes"].as_array().unwrap().iter().filter(|m| m["damping_ratio"].as_f64().unwrap() < 0.5);
         for (m, near) in theirs.take(8).zip(&ours) {
@@ -159,6 +164,40 @@ fn the_elements_own_common_damping_is_the_rotors_pair_with_rosss_modes() {
     full_and_reduced_are_rosss(name);
 }
 
+/// rotor_example()'s sleeved shaft with a damping pair of its own on every
+/// element and sleeve, differing from element to element (α up to 6 1/s on
+/// a rotor with discs, β 5e-5 to 2e-4 s): non-proportional damping, no
+/// one Rayleigh pair, imported element by element as ROSS sums it
+/// (`Σ α_e M_e + β_e K_e`, the discs undamped). Its modes are ROSS's:
+/// full-order within 0.5 % and log decrements within 5 % or 0.01, reduced
+/// within 1 %.
+#[test]
+fn the_elements_own_differing_damping_has_rosss_modes() {
+    let name = "element_damping_varied";
+    let rotor = Rotor::from_file(&fixture(&format!("{name}.toml"))).unwrap();
+    assert_eq!(rotor.damping, Damping::Coefficients { alpha: 0.0, beta: 0.0 });
+    let pairs: Vec<[f64; 2]> = rotor.elements.iter().map(|e| e.damping).collect();
+    assert_eq!(pairs, [[0.0, 5e-5], [3.0, 1e-4], [6.0, 2e-4], [0.0, 2e-4], [3.0, 5e-5], [6.0, 1e-4]]);
+    let sleeves: Vec<[f64; 2]> = rotor.elements.iter().flat_map(|e| e.layers.iter().map(|l| l.damping)).collect();
+    assert_eq!(sleeves, [[0.0, 2e-4], [6.0, 5e-5]]);
+    full_and_reduced_are_rosss(name);
+    // Without its elements' damping (every alpha and beta of the file 0)
+    // the log decrements are not ROSS's: the agreement above is the damping's.
+    let text = std::fs::read_to_string(fixture(&format!("{name}.toml"))).unwrap();
+    let undamped: Vec<String> = text
+        .lines()
+        .map(|l| match l.split_once(" = ") {
+            Some((k @ ("alpha" | "beta"), _)) => format!("{k} = 0.0"),
+            _ => l.to_string(),
+        })
+        .collect();
+    let file = std::env::temp_dir().join(format!("rotorbed-undamped-{}.toml", std::process::id()));
+    std::fs::write(&file, undamped.join("\n")).unwrap();
+    let (_, d) = agreement_of(&file, name, "full", f64::INFINITY);
+    std::fs::remove_file(&file).ok();
+    assert!(d > 1.0, "the undamped rotor's log decrements are within {d} of the tolerance too: no test");
+}
+
 /// SMALL with both its shaft elements' own `alpha` and `beta`.
 fn own(t: &str, alpha: &str, beta: &str) -> String {
     let set = |tag: &str| format!("tag = \"{tag}\"\nalpha = {alpha}\nbeta = {beta}");
@@ -169,31 +208,40 @@ fn own(t: &str, alpha: &str, beta: &str) -> String {
     )
 }
 
-/// An element's own damping maps where it is the rotor's one pair: common
-/// to every element (α too on a rotor without discs); the global pair,
-/// when given, stands and the elements' are ignored, as ROSS ignores them.
-/// Elsewhere it is refused, naming the element and the field.
+/// An element's own damping maps to the rotor's one pair where it is one:
+/// common to every element (α too on a rotor without discs); else each
+/// element keeps its own pair on its `[[shaft]]`. The global pair, when
+/// given, stands and the elements' are ignored, as ROSS ignores them.
 #[test]
-fn an_elements_own_damping_maps_where_it_is_one_pair_and_is_refused_elsewhere() {
-    let read = |t: String| Rotor::from_ross(&t, "r.toml", "r").unwrap().damping;
-    assert_eq!(read(own(SMALL, "3.0", "1e-4")), Damping::Coefficients { alpha: 3.0, beta: 1e-4 });
+fn an_elements_own_damping_is_the_rotors_pair_where_it_is_one_and_each_elements_elsewhere() {
+    let read = |t: String| Rotor::from_ross(&t, "r.toml", "r").unwrap();
+    let pairs = |r: &Rotor| r.elements.iter().map(|e| e.damping).collect::<Vec<_>>();
+    let common = read(own(SMALL, "3.0", "1e-4"));
+    assert_eq!((common.damping, pairs(&common)), (Damping::Coefficients { alpha: 3.0, beta: 1e-4 }, vec![[0.0; 2]; 2]));
     let global =
         |t: String| t.replacen("[parameters]\nalpha = 0.0\nbeta = 0.0", "[parameters]\nalpha = 0.0\nbeta = 5e-5", 1);
-    assert_eq!(read(global(own(SMALL, "3.0", "1e-4"))), Damping::Coefficients { alpha: 0.0, beta: 5e-5 });
+    let ignored = read(global(own(SMALL, "3.0", "1e-4")));
+    assert_eq!(
+        (ignored.damping, pairs(&ignored)),
+        (Damping::Coefficients { alpha: 0.0, beta: 5e-5 }, vec![[0.0; 2]; 2])
+    );
     let text = ross::rotor_file(&global(own(SMALL, "3.0", "1e-4")), "r.toml", "r").unwrap();
     assert!(text.contains("ignored, as ROSS ignores them"), "{text}");
-    // One element's own, the other's not: no single pair.
-    refused(
-        |t| own(t, "0.0", "1e-4").replacen("alpha = 0.0\nbeta = 1e-4", "alpha = 0.0\nbeta = 2e-4", 1),
-        "Shaft Element",
-        "beta",
-    );
-    // α on a rotor with a disc: ROSS's element α leaves the disc undamped.
-    let disc = "[\"DiskElement_Disk\"]\nn = 1\nm = 10.0\nId = 0.1\nIp = 0.2\ntag = \"Disk\"\n";
-    refused(|t| format!("{}\n{disc}", own(t, "3.0", "0.0")), "Shaft Element 0", "discs");
+    // One element's own, the other's another: each its own.
+    let each = read(own(SMALL, "0.0", "1e-4").replacen("alpha = 0.0\nbeta = 1e-4", "alpha = 0.0\nbeta = 2e-4", 1));
     assert_eq!(
-        read(format!("{}\n{disc}", own(SMALL, "0.0", "1e-4"))),
-        Damping::Coefficients { alpha: 0.0, beta: 1e-4 }
+        (each.damping, pairs(&each)),
+        (Damping::Coefficients { alpha: 0.0, beta: 0.0 }, vec![[0.0, 2e-4], [0.0, 1e-4]])
+    );
+    // α on a rotor with a disc: ROSS's element α leaves the disc undamped,
+    // rotorbed's [damping] α would not, so each element keeps its own.
+    let disc = "[\"DiskElement_Disk\"]\nn = 1\nm = 10.0\nId = 0.1\nIp = 0.2\ntag = \"Disk\"\n";
+    let with_disc = read(format!("{}\n{disc}", own(SMALL, "3.0", "0.0")));
+    assert_eq!(pairs(&with_disc), vec![[3.0, 0.0]; 2]);
+    let beta_only = read(format!("{}\n{disc}", own(SMALL, "0.0", "1e-4")));
+    assert_eq!(
+        (beta_only.damping, pairs(&beta_only)),
+        (Damping::Coefficients { alpha: 0.0, beta: 1e-4 }, vec![[0.0; 2]; 2])
     );
 }
 
@@ -346,11 +394,6 @@ fn what_rotorbed_does_not_model_is_refused_by_name() {
         "Bearing 1",
         "mass coefficient",
     );
-    refused(
-        |t| t.replacen("tag = \"Shaft Element 0\"\nalpha = 0.0", "tag = \"Shaft Element 0\"\nalpha = 3.0", 1),
-        "Shaft Element 0",
-        "own damping",
-    );
     refused(|t| t.replacen("shear_effects = true", "shear_effects = false", 1), "Shaft Element 0", "shear");
     // Layers of one section (two elements at one n) share its length.
     let layered = |t: &str| t.replacen("n = 1\ntag = \"Shaft Element 1\"", "n = 0\ntag = \"Shaft Element 1\"", 1);
@@ -450,6 +493,7 @@ fn refined(rotor: &Rotor, k: usize) -> Rotor {
                     inner: [at(e.inner, a), at(e.inner, b)],
                     material: e.material,
                     tag: None,
+                    damping: e.damping,
                     layers: e
                         .layers
                         .iter()
@@ -457,6 +501,7 @@ fn refined(rotor: &Rotor, k: usize) -> Rotor {
                             outer: [at(l.outer, a), at(l.outer, b)],
                             inner: [at(l.inner, a), at(l.inner, b)],
                             material: l.material,
+                            damping: l.damping,
                         })
                         .collect(),
                 }
@@ -496,10 +541,16 @@ fn the_tapered_rotors_modes_are_converged_in_its_mesh() {
 /// read back (through the ROSS reader): at each speed its modes are the
 /// rotor's, to rounding. The export's summary and the file read back.
 fn exported_with_the_rotors_modes(file: &str) -> (String, Rotor) {
+    exported_with_the_modes_of(&Path::new(env!("CARGO_MANIFEST_DIR")).join("rotors").join(file))
+}
+
+/// [`exported_with_the_rotors_modes`] of any rotor file.
+fn exported_with_the_modes_of(rotor: &Path) -> (String, Rotor) {
+    let file = rotor.file_name().unwrap().to_str().unwrap();
     let dir = std::env::temp_dir().join(format!("rotorbed-ross-export-{}-{file}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let exported = dir.join("ross.toml");
-    let rotor = Path::new(env!("CARGO_MANIFEST_DIR")).join("rotors").join(file);
+    let rotor = rotor.to_path_buf();
     let o = Command::new(env!("CARGO_BIN_EXE_rotorbed"))
         .args(["export-ross", rotor.to_str().unwrap(), "--out", exported.to_str().unwrap()])
         .args(["--speeds-rpm", "1000,3000,6000"])
@@ -546,6 +597,46 @@ fn export_ross_writes_pedestals_as_point_masses_on_supports() {
     assert_eq!(carried(&original), carried(&back));
 }
 
+/// The rotor file `import-ross` writes of the fixture `name`.
+fn imported(name: &str) -> String {
+    let file = format!("{name}.toml");
+    ross::rotor_file(&std::fs::read_to_string(fixture(&file)).unwrap(), &file, name).unwrap()
+}
+
+/// `export-ross` of a rotor whose elements have their own, differing
+/// damping writes each element's pair (ROSS's elemental damping, the
+/// global pair 0), read back element by element with the rotor's modes;
+/// a rotor's `[damping]` β is folded into every element's, exactly
+/// (`Σ β K_e = β K`); its α on a rotor with discs cannot be (ROSS's
+/// element α leaves the discs undamped) and is refused.
+#[test]
+fn export_ross_writes_each_elements_own_damping() {
+    let (_, back) = exported_with_the_modes_of(&fixture("element_damping_varied.toml"));
+    let original = Rotor::from_file(&fixture("element_damping_varied.toml")).unwrap();
+    let pairs = |r: &Rotor| r.elements.iter().map(|e| e.damping).collect::<Vec<_>>();
+    assert_eq!((pairs(&back), back.damping), (pairs(&original), original.damping));
+    // With a global β as well: folded into the elements' pairs.
+    let dir = std::env::temp_dir().join(format!("rotorbed-ross-fold-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let refused = dir.join("imported.toml");
+    let text = imported("element_damping_varied");
+    let with =
+        |damping: &str| text.replace("alpha = 0.0\nbeta = 0.0\n\n[reduction]", &format!("{damping}\n\n[reduction]"));
+    let folded = dir.join("folded.toml");
+    std::fs::write(&folded, with("alpha = 0.0\nbeta = 3e-5")).unwrap();
+    let (_, back) = exported_with_the_modes_of(&folded);
+    assert_eq!(back.damping, Damping::Coefficients { alpha: 0.0, beta: 0.0 });
+    assert_eq!(back.elements[0].damping, [0.0, 5e-5 + 3e-5]);
+    std::fs::write(&refused, with("alpha = 2.0\nbeta = 0.0")).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_rotorbed"))
+        .args(["export-ross", refused.to_str().unwrap(), "--out", dir.join("refused-ross.toml").to_str().unwrap()])
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && e.contains("alpha of 2e0") && e.contains("discs"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// The walk-through of docs/ross.md: ROSS's `rotor_example()` imported, a
 /// rub and an unbalance added to the imported file, simulated: the CSV
 /// names the rub and the probes the import put at the discs and bearings,
@@ -585,4 +676,28 @@ fn an_imported_rotor_with_a_rub_added_simulates() {
         }
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The reduction of a rotor whose elements have their own, differing
+/// damping meets the validation targets that hold for any rotor
+/// (`validate --rotor`: reduced against full-order, damped natural
+/// frequencies, and the faults-off 1X stepped in time at h and h/2): the
+/// imported `element_damping_varied` with an unbalance on its first disc.
+#[test]
+fn a_rotor_with_its_elements_own_damping_validates() {
+    let dir = std::env::temp_dir().join(format!("rotorbed-ross-validate-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("damped.toml");
+    let text = imported("element_damping_varied");
+    std::fs::write(&file, format!("{text}\n[[unbalance]]\nnode = 2\nmagnitude = 1e-4\n")).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_rotorbed"))
+        .args(["validate", "--rotor", file.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let report = String::from_utf8_lossy(&out.stdout);
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(out.status.success() && report.contains(" 0 missed"), "{report}{}", String::from_utf8_lossy(&out.stderr));
+    for target in ["damped natural frequency", "faults-off 1X", "1X, h against h/2"] {
+        assert!(report.contains(target), "no `{target}` check: {report}");
+    }
 }

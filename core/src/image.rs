@@ -4,14 +4,14 @@
 //! `resources/` when it is instantiated, and the firmware's build from a
 //! file, so that neither reduces a rotor nor needs the harness.
 //!
-//! ## Format (version 2)
+//! ## Format (version 3)
 //! Little-endian throughout; `f64` as IEEE-754 bits, counts and indices as
 //! `u32` or `u8` as written below, strings as a `u8` length and UTF-8.
 //!
 //! | part | contents |
 //! |---|---|
 //! | header | `RBIM`, version `u32`, shaft pairs `h` `u32` |
-//! | shaft | `M_h`, `K_h`, `G_h` (`h × h`, column-major), weight per g (`h`), Rayleigh ω (2), `I_p`, disc pairs (4 × `u32`) |
+//! | shaft | `M_h`, `K_h`, `G_h`, `C_e` (`h × h`, column-major), weight per g (`h`), Rayleigh ω (2), `I_p`, disc pairs (4 × `u32`) |
 //! | layout | nonlinear pairs `u8`; bearings, coefficient rows, pedestals, rubs, rub tolerance, unbalance groups, probes (each list a `u8` count, then its items, fields in declaration order; a linear bearing's `interpolation` a `u8`, [`Interpolation::code`]) |
 //! | parameters | count `u8`, then (name, `f64`) of every real parameter; count `u8`, then (name, `u8`) of every Boolean one |
 //! | names | the rotor's name, then one per probe, rub, bearing, pedestal and unbalance group, in the layout's orders |
@@ -38,7 +38,7 @@ use crate::RotorModel;
 
 const MAGIC: [u8; 4] = *b"RBIM";
 /// The format's version.
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
 
 /// Why bytes are not a model image.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -147,9 +147,12 @@ pub struct Image<'a> {
     shaft: &'a [u8],
 }
 
+/// The one-plane matrices of the shaft part: `M_h`, `K_h`, `G_h`, `C_e`.
+pub const SHAFT_MATRICES: usize = 4;
+
 /// The bytes of the shaft part of an image of `h` pairs.
 const fn shaft_bytes(h: usize) -> usize {
-    8 * (3 * h * h + h + 3) + 4 * 4
+    8 * (SHAFT_MATRICES * h * h + h + 3) + 4 * 4
 }
 
 impl<'a> Image<'a> {
@@ -225,14 +228,15 @@ impl<'a> Image<'a> {
         }
         let mut k = 0;
         let discs = self.shaft_numbers(&mut |v| {
-            // The format's order: M_h, K_h, G_h (column-major, as nalgebra
-            // stores them), the weight, the Rayleigh ω, I_p.
+            // The format's order: M_h, K_h, G_h, C_e (column-major, as
+            // nalgebra stores them), the weight, the Rayleigh ω, I_p.
             let (hh, m) = (H * H, k / (H * H));
             match m {
                 0 => model.mass.as_mut_slice()[k] = v,
                 1 => model.stiffness.as_mut_slice()[k - hh] = v,
                 2 => model.gyroscopic.as_mut_slice()[k - 2 * hh] = v,
-                _ => match k - 3 * hh {
+                3 => model.element_damping.as_mut_slice()[k - 3 * hh] = v,
+                _ => match k - 4 * hh {
                     i if i < H => model.weight_per_g[i] = v,
                     i if i < H + 2 => model.rayleigh_omega[i - H] = v,
                     _ => model.polar_inertia = v,
@@ -246,14 +250,14 @@ impl<'a> Image<'a> {
     }
 
     /// Every number of the shaft, in the format's order (`M_h`, `K_h`,
-    /// `G_h` column-major, the weight per g, the two Rayleigh ω, `I_p`),
+    /// `G_h`, `C_e` column-major, the weight per g, the two Rayleigh ω, `I_p`),
     /// given to `out` after the checks of [`Image::shaft_into`]; the four
     /// disc indices. For a size known only at run time (a build script
     /// that writes the shaft as source).
     pub fn shaft_numbers(&self, out: &mut dyn FnMut(f64)) -> Result<[usize; 4], ImageError> {
         let h = self.pairs;
         let mut r = Reader { bytes: self.shaft, at: 0, part: "shaft" };
-        for _ in 0..3 * h * h + h + 3 {
+        for _ in 0..SHAFT_MATRICES * h * h + h + 3 {
             r.finite()?;
         }
         let mut discs = [0; 4];
@@ -264,7 +268,7 @@ impl<'a> Image<'a> {
             }
             *d = i;
         }
-        // Entry (i, j) of matrix m (0 M_h, 1 K_h), column-major.
+        // Entry (i, j) of matrix m (0 M_h, 1 K_h, 3 C_e), column-major.
         let entry = |m: usize, i: usize, j: usize| {
             let at = 8 * (m * h * h + j * h + i);
             let mut b = [0; 8];
@@ -272,11 +276,11 @@ impl<'a> Image<'a> {
             f64::from_le_bytes(b)
         };
         let symmetric = |m: usize| (0..h).all(|i| (0..i).all(|j| entry(m, i, j) == entry(m, j, i)));
-        if !(symmetric(0) && symmetric(1)) {
+        if !(symmetric(0) && symmetric(1) && symmetric(3)) {
             return Err(ImageError::Invalid("shaft"));
         }
         let mut r = Reader { bytes: self.shaft, at: 0, part: "shaft" };
-        for _ in 0..3 * h * h + h + 3 {
+        for _ in 0..SHAFT_MATRICES * h * h + h + 3 {
             out(r.f64()?);
         }
         Ok(discs)
@@ -332,7 +336,7 @@ impl<'o> Writer<'o> {
 
     /// The shaft part of [`RotorModel`] `model`, `H` its pairs.
     pub fn shaft<const H: usize>(&mut self, model: &RotorModel<H>) {
-        for m in [&model.mass, &model.stiffness, &model.gyroscopic] {
+        for m in [&model.mass, &model.stiffness, &model.gyroscopic, &model.element_damping] {
             m.iter().for_each(|&v| self.f64(v));
         }
         model.weight_per_g.iter().for_each(|&v| self.f64(v));
@@ -342,8 +346,8 @@ impl<'o> Writer<'o> {
     }
 
     /// The shaft part from one plane's matrices given entry by entry
-    /// (`entry(matrix, row, column)`, matrix 0 `M_h`, 1 `K_h`, 2 `G_h`), for a
-    /// size known only at run time.
+    /// (`entry(matrix, row, column)`, matrix 0 `M_h`, 1 `K_h`, 2 `G_h`,
+    /// 3 `C_e`), for a size known only at run time.
     pub fn shaft_entries(
         &mut self,
         pairs: usize,
@@ -352,7 +356,7 @@ impl<'o> Writer<'o> {
         rayleigh_omega: [f64; 2],
         polar_inertia: f64,
     ) {
-        for m in 0..3 {
+        for m in 0..SHAFT_MATRICES {
             for j in 0..pairs {
                 for i in 0..pairs {
                     self.f64(entry(m, i, j));

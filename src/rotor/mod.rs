@@ -52,6 +52,10 @@ pub struct Element {
     pub material: usize,
     /// The file's tag, if any.
     pub tag: Option<String>,
+    /// Its own damping `(α_e, β_e)`, 1/s and s: `C_e = α_e M_e + β_e K_e`
+    /// of its first layer, on top of the rotor's [`Damping`] (ROSS's
+    /// elemental damping; zero: none).
+    pub damping: [f64; 2],
     /// Further layers of the section (a sleeve of another material …).
     pub layers: Vec<Layer>,
 }
@@ -69,6 +73,8 @@ pub struct Layer {
     pub inner: [f64; 2],
     /// Index into [`Rotor::materials`].
     pub material: usize,
+    /// Its own damping `(α_l, β_l)`, 1/s and s (as [`Element::damping`]).
+    pub damping: [f64; 2],
 }
 
 /// The Timoshenko element of a section (solid and uniform: exactly the
@@ -506,6 +512,23 @@ impl Rotor {
     pub fn layer_elements(&self) -> Vec<(usize, ShaftElement)> {
         let layers = self.elements.iter().enumerate();
         layers.flat_map(|(i, e)| e.layer_elements(&self.materials).map(move |l| (i, l))).collect()
+    }
+
+    /// Every layer's Timoshenko element with its own damping `(α, β)` and
+    /// the index of the element it belongs to (each element's first layer,
+    /// then its further ones).
+    pub fn damped_layers(&self) -> Vec<(usize, ShaftElement, [f64; 2])> {
+        let mut out = Vec::new();
+        for (i, e) in self.elements.iter().enumerate() {
+            out.push((i, e.shaft_element(&self.materials), e.damping));
+            out.extend(e.layer_elements(&self.materials).zip(&e.layers).map(|(l, layer)| (i, l, layer.damping)));
+        }
+        out
+    }
+
+    /// Whether any element (or layer) has damping of its own.
+    pub fn has_element_damping(&self) -> bool {
+        self.elements.iter().any(|e| e.damping != [0.0; 2] || e.layers.iter().any(|l| l.damping != [0.0; 2]))
     }
 
     /// Mass of the shaft and the discs, kg (the pedestals apart).

@@ -366,8 +366,9 @@ fn layers(s: &Section, materials: &[NamedMaterial]) -> Result<Vec<Layer>, RotorF
         let l = Section::new(s.source, table, format!("{}.layers {}", s.label, k + 1), span);
         let (outer, inner) = diameters(&l)?;
         let material = material_index(&l, materials)?;
-        l.finish(&["outer_diameter", "inner_diameter", "material"])?;
-        out.push(Layer { outer, inner, material });
+        let damping = element_damping(&l)?;
+        l.finish(&["outer_diameter", "inner_diameter", "material", "alpha", "beta"])?;
+        out.push(Layer { outer, inner, material, damping });
     }
     Ok(out)
 }
@@ -378,13 +379,25 @@ fn shaft(s: &Section, materials: &[NamedMaterial], out: &mut Vec<Element>) -> Re
     let (outer, inner) = diameters(s)?;
     let material = material_index(s, materials)?;
     let tag = s.opt_str("tag")?.map(str::to_string);
+    let damping = element_damping(s)?;
     let layers = layers(s, materials)?;
-    s.finish(&["length", "outer_diameter", "inner_diameter", "material", "count", "tag", "layers"])?;
+    s.finish(&["length", "outer_diameter", "inner_diameter", "material", "count", "tag", "alpha", "beta", "layers"])?;
     for _ in 0..count {
-        out.push(Element { length, outer, inner, material, tag: tag.clone(), layers: layers.clone() });
+        out.push(Element { length, outer, inner, material, tag: tag.clone(), damping, layers: layers.clone() });
     }
     Ok(())
 }
+
+/// A shaft element's (or layer's) own damping `(α, β)`, 1/s and s, in the
+/// ranges of `[damping]`'s coefficients (zero where not given).
+fn element_damping(s: &Section) -> Result<[f64; 2], RotorFileError> {
+    Ok([s.opt_f64("alpha", DAMPING_ALPHA)?.unwrap_or(0.0), s.opt_f64("beta", DAMPING_BETA)?.unwrap_or(0.0)])
+}
+
+/// `α` of a damping `C = αM + βK`, 1/s.
+const DAMPING_ALPHA: Range64 = Range64::closed(0.0, 1e6, "1/s");
+/// `β` of a damping `C = αM + βK`, s.
+const DAMPING_BETA: Range64 = Range64::closed(0.0, 1.0, "s");
 
 /// The fields of a `[[disc]]` (by its mass and inertias, or by its dimensions).
 const DISC_FIELDS: &[&str] = &[
@@ -681,8 +694,8 @@ fn damping(s: &Section) -> Result<Damping, RotorFileError> {
             }
         }
         Damping::Coefficients {
-            alpha: s.opt_f64("alpha", Range64::closed(0.0, 1e6, "1/s"))?.unwrap_or(0.0),
-            beta: s.opt_f64("beta", Range64::closed(0.0, 1.0, "s"))?.unwrap_or(0.0),
+            alpha: s.opt_f64("alpha", DAMPING_ALPHA)?.unwrap_or(0.0),
+            beta: s.opt_f64("beta", DAMPING_BETA)?.unwrap_or(0.0),
         }
     } else {
         Damping::Rayleigh {

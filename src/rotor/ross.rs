@@ -10,7 +10,9 @@
 //! identifiers: `Disk 0` is `Disk_0`), every element's values, bearing
 //! and seal coefficients against speed with ROSS's rule between and beyond
 //! the table's speeds, the Rayleigh `alpha`, `beta` of `[parameters]`
-//! (ROSS applies them to the assembled shaft and discs, as rotorbed does).
+//! (ROSS applies them to the assembled shaft and discs, as rotorbed does),
+//! and each shaft element's own `alpha`, `beta` (the rotor's `[damping]`
+//! where they are one pair, else on each `[[shaft]]`: ElementDamping).
 //! A probe is added at every disc and bearing, so that a simulation has
 //! outputs.
 //!
@@ -23,7 +25,7 @@
 //! does not model (point masses and links that are no pedestal, bearing
 //! mass coefficients, magnetic bearings, couplings and other element
 //! types, shaft elements without shear, rotary inertia or gyroscopics,
-//! axial load or torque, an element's own damping)
+//! axial load or torque)
 //! — never dropped. The axial `kzz`, `czz` of a bearing act on the axial
 //! motion alone, which rotorbed, lateral only, does not have: they are
 //! left out and the imported file says so.
@@ -348,11 +350,19 @@ pub fn rotor_file(text: &str, file: &str, name: &str) -> Result<String, RotorFil
         supports::resolve(sections.len() + 1, supports, point_masses)?;
     discs.extend(masses);
     let elements: Vec<&Shaft> = sections.iter().flat_map(|(s, layers)| std::iter::once(s).chain(layers)).collect();
-    let own = element_damping(source, &elements, alpha_beta, discs.len())?;
-    let ignored = own.is_none() && elements.iter().any(|s| s.damping != [0.0; 2]);
-    if let Some(pair) = own {
+    let own = element_damping(&elements, alpha_beta, discs.len());
+    let ignored = own == ElementDamping::None && elements.iter().any(|s| s.damping != [0.0; 2]);
+    if let ElementDamping::Common(pair) = own {
         alpha_beta = pair;
     }
+    // Each element's own pair, written on its [[shaft]] (and layer).
+    let pair = |s: &Shaft, sep: &str| {
+        if own == ElementDamping::Each && s.damping != [0.0; 2] {
+            format!("{sep}alpha = {}{sep}beta = {}", num(s.damping[0]), num(s.damping[1]))
+        } else {
+            String::new()
+        }
+    };
 
     let mut out = String::new();
     let w = &mut out;
@@ -372,16 +382,17 @@ pub fn rotor_file(text: &str, file: &str, name: &str) -> Result<String, RotorFil
         if s.inner != [0.0; 2] {
             let _ = writeln!(w, "inner_diameter = {}", list(&s.inner));
         }
-        let _ = writeln!(w, "material = {}", quote(&materials[s.material].name));
+        let _ = writeln!(w, "material = {}{}", quote(&materials[s.material].name), pair(s, "\n"));
         if !layers.is_empty() {
             let tags: Vec<&str> = layers.iter().map(|l| l.tag.as_str()).collect();
             let _ = writeln!(w, "# ROSS's elements {} at n = {}: further layers of the section", tags.join(", "), s.n);
             let layer = |l: &Shaft| {
                 format!(
-                    "{{ outer_diameter = {}, inner_diameter = {}, material = {} }}",
+                    "{{ outer_diameter = {}, inner_diameter = {}, material = {}{} }}",
                     list(&l.outer),
                     list(&l.inner),
-                    quote(&materials[l.material].name)
+                    quote(&materials[l.material].name),
+                    pair(l, ", ")
                 )
             };
             let _ = writeln!(w, "layers = [{}]", layers.iter().map(layer).collect::<Vec<_>>().join(", "));
@@ -432,8 +443,10 @@ pub fn rotor_file(text: &str, file: &str, name: &str) -> Result<String, RotorFil
         let _ = writeln!(w, "\n[[probe]]\nname = {}\npedestal = {}", quote(&p.name), quote(&p.name));
     }
     let _ = writeln!(w, "\n[damping]");
-    if own.is_some() {
+    if own == ElementDamping::Common(alpha_beta) {
         let _ = writeln!(w, "# every shaft element's own alpha and beta (ROSS's elemental damping)");
+    } else if own == ElementDamping::Each {
+        let _ = writeln!(w, "# none beyond the shaft elements' own alpha and beta (ROSS's elemental damping)");
     } else if ignored {
         let _ = writeln!(w, "# [parameters]' pair; the elements' own alpha and beta are ignored, as ROSS ignores them");
     }
@@ -511,43 +524,34 @@ fn shaft(t: &RossTable, materials: &mut Vec<Material>) -> Result<Shaft, RotorFil
     })
 }
 
-/// The rotor's Rayleigh pair from the shaft elements' own damping, when the
-/// global pair `global` is zero. ROSS sums `α_e M_e + β_e K_e` over the
-/// shaft elements (its discs and point masses undamped) and ignores the
-/// elements' pairs when the global one is given (with a warning); rotorbed
-/// damps the shaft with one pair, `α M + β K`, `M` with the discs. The two
-/// agree exactly when every element has the same pair and, if its `α` is
-/// not 0, the rotor has no disc and no point mass on the shaft. `None`: the
-/// elements add nothing (the global pair stands).
-fn element_damping(
-    source: Source,
-    shafts: &[&Shaft],
-    global: [f64; 2],
-    discs: usize,
-) -> Result<Option<[f64; 2]>, RotorFileError> {
-    let Some(first) = shafts.first() else { return Ok(None) };
+/// What the rotor file makes of ROSS's elemental damping.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum ElementDamping {
+    /// The elements add nothing: no element has a pair, or the global one
+    /// is given (ROSS then ignores the elements', with a warning).
+    None,
+    /// One pair common to every element, written as the rotor's
+    /// `[damping]`: exact, as `Σ β K_e = β K`, and `Σ α M_e = α M` on a
+    /// rotor without discs or point masses (rotorbed's `α` damps the
+    /// discs' mass too, ROSS's element `α` the shaft's alone).
+    Common([f64; 2]),
+    /// Each element's own pair on its `[[shaft]]` (and layer): pairs that
+    /// differ, or an `α` on a rotor with discs.
+    Each,
+}
+
+/// How ROSS's elemental damping maps (ROSS sums `α_e M_e + β_e K_e` over
+/// the shaft elements, its discs and point masses undamped, when the global
+/// pair `global` is zero; [`ElementDamping`]).
+fn element_damping(shafts: &[&Shaft], global: [f64; 2], discs: usize) -> ElementDamping {
+    let Some(first) = shafts.first() else { return ElementDamping::None };
     if global != [0.0; 2] || shafts.iter().all(|s| s.damping == [0.0; 2]) {
-        return Ok(None);
+        ElementDamping::None
+    } else if shafts.iter().all(|s| s.damping == first.damping) && (first.damping[0] == 0.0 || discs == 0) {
+        ElementDamping::Common(first.damping)
+    } else {
+        ElementDamping::Each
     }
-    let table = |s: &Shaft| format!("[\"ShaftElement_{}\"]", s.tag);
-    if let Some(other) = shafts.iter().find(|s| s.damping != first.damping) {
-        let field = if other.damping[0] != first.damping[0] { "alpha" } else { "beta" };
-        let why = format!(
-            "is {:e} where element \"{}\" has {:e}: an element's own damping differs from element to element; \
-             rotorbed damps the shaft with one Rayleigh pair (α M + β K), so only a pair common to every element \
-             maps (or give the rotor's [parameters] alpha and beta)",
-            other.damping[(field == "beta") as usize],
-            first.tag,
-            first.damping[(field == "beta") as usize]
-        );
-        return Err(source.error(None, Some(&table(other)), Some(field), why));
-    }
-    if first.damping[0] != 0.0 && discs > 0 {
-        let why = "is not 0 on a rotor with discs: ROSS's element α damps the shaft's mass only, rotorbed's α the \
-                   discs' too; give the elements β alone, or the rotor's [parameters] alpha";
-        return Err(source.error(None, Some(&table(first)), Some("alpha"), why.to_string()));
-    }
-    Ok(Some(first.damping))
 }
 
 fn support(t: &RossTable) -> Result<Support, RotorFileError> {

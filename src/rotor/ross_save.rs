@@ -29,6 +29,23 @@ fn list(v: impl IntoIterator<Item = f64>) -> String {
 /// coefficients (1/s, s), `tables[b]` bearing `b`'s coefficients at the
 /// speeds of the table (rad/s, ascending, the same for every bearing).
 pub fn ross_file(rotor: &Rotor, alpha_beta: [f64; 2], tables: &[Vec<Coefficients>]) -> Result<String, String> {
+    // ROSS damps with one global pair or, when it is zero, with each shaft
+    // element's own (its discs undamped): a rotor whose elements have their
+    // own damping is written with the global pair folded into every
+    // element's, exact when the global α is 0 or there is no disc.
+    let (global, folded) = if rotor.has_element_damping() {
+        if alpha_beta[0] != 0.0 && !rotor.discs.is_empty() {
+            return Err(format!(
+                "the rotor's shaft elements have damping of their own and its [damping] an alpha of {:e} 1/s, which \
+                 damps the discs too: ROSS takes either one global pair or the elements' own (which leave the discs \
+                 undamped), so give the damping as the elements' own pairs or as [damping] alone",
+                alpha_beta[0]
+            ));
+        }
+        ([0.0; 2], alpha_beta)
+    } else {
+        (alpha_beta, [0.0; 2])
+    };
     let mut out = String::new();
     let w = &mut out;
     let _ = writeln!(w, "# Written by rotorbed export-ross from rotor \"{}\" ({}).", rotor.name, rotor.description);
@@ -37,29 +54,29 @@ pub fn ross_file(rotor: &Rotor, alpha_beta: [f64; 2], tables: &[Vec<Coefficients
     let _ = writeln!(w, "# unbalances and probes.\n");
     let _ = writeln!(w, "ross_version = \"3.1.0\"\n");
     let _ = writeln!(w, "[parameters]\ndefault_damping_ratio = 0.0");
-    let _ = writeln!(w, "alpha = {}\nbeta = {}", num(alpha_beta[0]), num(alpha_beta[1]));
+    let _ = writeln!(w, "alpha = {}\nbeta = {}", num(global[0]), num(global[1]));
     let tag = |i: usize, e: &super::Element| e.tag.clone().unwrap_or_else(|| format!("Shaft Element {i}"));
     // Every layer of a section an element of its own at the section's n
     // (ROSS adds them), with its material.
     let sections = || {
         rotor.elements.iter().enumerate().flat_map(move |(i, e)| {
-            let first = (tag(i, e), e.outer, e.inner, e.material);
-            let layers = e
-                .layers
-                .iter()
-                .enumerate()
-                .map(move |(k, l)| (format!("{} layer {}", tag(i, e), k + 2), l.outer, l.inner, l.material));
+            let first = (tag(i, e), e.outer, e.inner, e.material, e.damping);
+            let layers =
+                e.layers.iter().enumerate().map(move |(k, l)| {
+                    (format!("{} layer {}", tag(i, e), k + 2), l.outer, l.inner, l.material, l.damping)
+                });
             std::iter::once(first).chain(layers).map(move |s| (i, e.length, s))
         })
     };
-    for (i, length, (tag, outer, inner, _)) in sections() {
+    for (i, length, (tag, outer, inner, _, [alpha, beta])) in sections() {
         let _ = writeln!(w, "\n[\"ShaftElement_{tag}\"]");
         let _ = writeln!(w, "L = {}", num(length));
         let _ = writeln!(w, "idl = {}\nodl = {}", num(inner[0]), num(outer[0]));
         let _ = writeln!(w, "idr = {}\nodr = {}", num(inner[1]), num(outer[1]));
         let _ = writeln!(w, "n = {i}\naxial_force = 0\ntorque = 0");
         let _ = writeln!(w, "shear_effects = true\nrotary_inertia = true\ngyroscopic = true");
-        let _ = writeln!(w, "shear_method_calc = \"cowper\"\ntag = {}\nalpha = 0.0\nbeta = 0.0", quote(&tag));
+        let _ = writeln!(w, "shear_method_calc = \"cowper\"\ntag = {}", quote(&tag));
+        let _ = writeln!(w, "alpha = {}\nbeta = {}", num(alpha + folded[0]), num(beta + folded[1]));
     }
     for d in &rotor.discs {
         let e = &d.element;
@@ -106,7 +123,7 @@ pub fn ross_file(rotor: &Rotor, alpha_beta: [f64; 2], tables: &[Vec<Coefficients
         let _ = writeln!(w, "kxx = {kx}\nkyy = {ky}\ncxx = {cx}\ncyy = {cy}");
         let _ = writeln!(w, "n = {n}\nscale_factor = 1\ntag = {}", quote(&support));
     }
-    for (_, _, (tag, _, _, material)) in sections() {
+    for (_, _, (tag, _, _, material, _)) in sections() {
         let m = &rotor.materials[material];
         let g = m.material.youngs_modulus / (2.0 * (1.0 + m.material.poisson_ratio));
         let _ = writeln!(w, "\n[\"ShaftElement_{tag}\".material]");

@@ -263,3 +263,25 @@ fn a_misspelt_field_is_named_even_where_it_chooses_the_form() {
     assert_eq!(e.field.as_deref(), Some("sped_rpm"), "{e}");
     assert!(e.message.contains("did you mean `speed_rpm`"), "{e}");
 }
+
+/// A shaft element's and a layer's own `alpha` and `beta` are read onto
+/// each element of the `[[shaft]]` (every one of its `count`), and a
+/// negative one is refused with its element and field.
+#[test]
+fn an_elements_own_damping_is_read_and_a_negative_one_refused() {
+    let first = "length = 0.010\nouter_diameter = 0.020\nmaterial = \"steel\"\n\n[[shaft]]\ncount = 5";
+    let own = |pair: &str| {
+        edited(first, &first.replacen("material = \"steel\"", &format!("material = \"steel\"\n{pair}"), 1))
+    };
+    let r = Rotor::from_toml(&own("alpha = 2.5\nbeta = 1e-4"), "own.toml").unwrap();
+    assert_eq!(r.elements[0].damping, [2.5, 1e-4]);
+    assert!(r.elements[1..].iter().all(|e| e.damping == [0.0; 2]), "only the first [[shaft]] has its own");
+    assert!(r.has_element_damping() && !Rotor::paper().has_element_damping());
+    let e = error_of(&own("beta = -1e-4"));
+    assert_eq!((e.element.as_deref(), e.field.as_deref()), (Some("[[shaft]] 1"), Some("beta")));
+    let sleeve = own("layers = [{ outer_diameter = 0.03, inner_diameter = 0.02, material = \"steel\", alpha = 1.0 }]");
+    let r = Rotor::from_toml(&sleeve, "sleeve.toml").unwrap();
+    assert_eq!((r.elements[0].damping, r.elements[0].layers[0].damping), ([0.0; 2], [1.0, 0.0]));
+    let e = error_of(&sleeve.replace("alpha = 1.0", "alpha = -1.0"));
+    assert_eq!(e.field.as_deref(), Some("alpha"), "{e}");
+}

@@ -69,9 +69,10 @@ def test_variables_are_named_from_the_rotor_file(fmus, rotor):
     assert md.modelName == f"rotorbed_rotor: {f['rotor']['name']}"
 
 
-def simulate_cli(rotor, tmp_path, rpm, duration, rate):
+def simulate_cli(rotor, tmp_path, rpm, duration, rate, path=None):
+    """`rotorbed simulate` of rotors/ROTOR.toml (or of `path`): its CSV rows."""
     out = tmp_path / f"sim-{rotor}"
-    subprocess.run([str(ROTORBED), "simulate", "--rotor", str(ROOT / "rotors" / f"{rotor}.toml"),
+    subprocess.run([str(ROTORBED), "simulate", "--rotor", str(path or ROOT / "rotors" / f"{rotor}.toml"),
                     "--speed-rpm", str(rpm), "--duration", str(duration), "--settle", "0",
                     "--sample-rate", str(rate), "--out", str(out)], check=True, capture_output=True)
     with open(out / "outputs.csv") as fh:
@@ -280,6 +281,31 @@ def test_the_fmu_of_a_rotor_ross_saved_validates_and_runs(tmp_path):
         assert np.all(np.isfinite(np.asarray(res[n], dtype=float))), n
     # The weight on 1e6 N/m bearings: a sag of the order of 88 kg g / 2e6 N/m.
     assert -2e-3 < float(res["Disk_0.y"][-1]) < -1e-4
+
+
+def test_the_fmu_of_a_rotor_with_its_elements_own_damping_equals_simulate(tmp_path):
+    """A rotor whose shaft elements have their own, differing damping (ROSS's
+    element_damping_varied fixture, imported, an unbalance added): its FMU
+    validates, and 0.25 s at 3000 rpm in steps of 1 ms give every output
+    `rotorbed simulate --rotor` writes, bit for bit (the image's C_e and the
+    step's term of it)."""
+    rotor = tmp_path / "damped.toml"
+    subprocess.run([str(ROTORBED), "import-ross", str(ROOT / "tests" / "fixtures" / "ross" / "element_damping_varied.toml"),
+                    "--out", str(rotor)], check=True, capture_output=True)
+    rotor.write_text(rotor.read_text() + "\n[[unbalance]]\nnode = 2\nmagnitude = 1e-4\n")
+    fmu = tmp_path / "damped.fmu"
+    subprocess.run([str(ROTORBED), "fmu", "--rotor", str(rotor), "--out", str(fmu)], check=True, capture_output=True)
+    assert validate_fmu(str(fmu)) == []
+    rpm, rate = 3000.0, 1000.0
+    rows = simulate_cli("damped", tmp_path, rpm, 0.25, rate, path=rotor)
+    direct = fmu_run(fmu, "2", rpm * RPM, len(rows), 1.0 / rate)
+    names = [n for n in direct[0] if raw(n)]
+    assert len(names) >= 8
+    for name in names:
+        cli = np.array([float(r[column(name)]) for r in rows])
+        out = np.array([r[name] for r in direct])
+        assert np.array_equal(cli, out), f"{name}: worst {np.max(np.abs(cli - out))}"
+    assert np.ptp([r["Disk_0.x"] for r in direct]) > 1e-7, "the unbalance moves the disc"
 
 
 def hann_vector(theta, signal, order, start, end):

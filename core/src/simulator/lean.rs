@@ -36,7 +36,18 @@
 //! ```
 //!
 //! two one-plane products with the matrices `VᵀM_h` and `VᵀA` kept with the
-//! operator, where `b` itself would take three and `Vᵀb` a fourth. Per step:
+//! operator, where `b` itself would take three and `Vᵀb` a fourth.
+//!
+//! A shaft whose elements have their own damping `C_e` (module `model`)
+//! has `C_h = αM_h + βK_h + C_e` and `A = c_M M_h + c_K K_h + a₁C_e`, still
+//! symmetric positive definite; the same algebra leaves one more term,
+//!
+//! ```text
+//!   e += (1 − a₁β/c_K) Vᵀ(C_e y),
+//! ```
+//!
+//! two more one-plane products, made only for such a shaft (the paper's
+//! has none, and its step is unchanged bit for bit). Per step:
 //!
 //! 1. `e` as above (the weight's and the unbalance's part from vectors kept
 //!    with the operator);
@@ -85,6 +96,9 @@ struct Operator<const H: usize, const NL: usize> {
     d: [C; H],
     /// `S = PᵀJ⁻¹P`, m/N.
     compliance: SMatrix<f64, NL, NL>,
+    /// `1 − a₁β/c_K`, the factor of the elements' own damping `C_e`, or
+    /// `None`: the shaft has none.
+    element_damping: Option<f64>,
 }
 
 impl<const H: usize, const NL: usize> Operator<H, NL> {
@@ -106,6 +120,7 @@ impl<const H: usize, const NL: usize> Operator<H, NL> {
             s: f64::NAN.to_bits(),
             d: [C::ZERO; H],
             compliance: SMatrix::from_array_storage(nalgebra::ArrayStorage([[0.0; NL]; NL])),
+            element_damping: None,
         }
     }
 
@@ -120,9 +135,13 @@ impl<const H: usize, const NL: usize> Operator<H, NL> {
         let coefficients = model.scheme.coefficients(h);
         let [a0, a1, ..] = coefficients;
         let [alpha, beta] = model.rayleigh;
-        let (m, k) = (&model.rotor.mass, &model.rotor.stiffness);
+        let (m, k, ce) = (&model.rotor.mass, &model.rotor.stiffness, &model.rotor.element_damping);
         let (cm, ck) = (a0 + a1 * alpha, 1.0 + a1 * beta);
-        let a: [[f64; H]; H] = core::array::from_fn(|j| core::array::from_fn(|i| cm * m[(i, j)] + ck * k[(i, j)]));
+        let mut a: [[f64; H]; H] = core::array::from_fn(|j| core::array::from_fn(|i| cm * m[(i, j)] + ck * k[(i, j)]));
+        let own = model.rotor.has_element_damping();
+        if own {
+            a.iter_mut().flatten().zip(ce.iter()).for_each(|(a, c)| *a += a1 * c);
+        }
         if !self.pencil.assign(&a, &model.rotor.gyroscopic.data.0) {
             return Err(NewmarkError::SingularOperator);
         }
@@ -138,6 +157,7 @@ impl<const H: usize, const NL: usize> Operator<H, NL> {
             }
         }
         self.damping = [alpha - beta * cm / ck, beta / ck];
+        self.element_damping = own.then(|| 1.0 - a1 * beta / ck);
         for (j, p) in model.layout.pedestals.iter().enumerate() {
             let stiffness = [p.stiffness_x, 0.0];
             let pedestal: [f64; 2] = core::array::from_fn(|c| a0 * p.mass + a1 * p.damping[c] + stiffness[c]);
@@ -191,6 +211,27 @@ impl<const H: usize, const NL: usize> Operator<H, NL> {
     }
 }
 
+/// `e += c Vᵀ(C_e y)`: the elements' own damping in the right-hand side
+/// (module docs; `c = 1 − a₁β/c_K`).
+// Out of line and cold: a rotor without it (the paper's) steps with none
+// of its code or temporaries in the step's frame or path.
+#[cold]
+#[inline(never)]
+fn add_element_damping<const H: usize>(
+    eigen: &mut [C; H],
+    element_damping: &SMatrix<f64, H, H>,
+    vt: &[[f64; H]; H],
+    y: &[C; H],
+    c: f64,
+) {
+    let cy: [C; H] =
+        core::array::from_fn(|i| (0..H).fold(C::ZERO, |sum, j| sum.add(y[j].scale(element_damping[(i, j)]))));
+    for (e, v) in eigen.iter_mut().zip(vt) {
+        let projected = (0..H).fold(C::ZERO, |sum, j| sum.add(cy[j].scale(v[j])));
+        *e = e.add(projected.scale(c));
+    }
+}
+
 /// The simulator's stepping algorithm, with its operator cached for the
 /// last step length and speed (a pure function of them and the parameters).
 #[derive(Clone, Debug)]
@@ -232,7 +273,8 @@ impl<const N: usize, const H: usize, const NL: usize> Engine<N, H, NL> for Lean<
         let pairs = Pairs::of::<N, H, NL>();
         op.set_speed(a1 * speed + accel, pairs);
 
-        // 1. e = (VᵀM_h)(x + α'y) + (β/c_K − iΩΛ)(VᵀA)y + Vᵀ F_ext, with
+        // 1. e = (VᵀM_h)(x + α'y) + (β/c_K − iΩΛ)(VᵀA)y + Vᵀ F_ext
+        //    (+ (1 − a₁β/c_K) Vᵀ(C_e y)), with
         //    Newmark's x = a₀z + a₂ż + a₃z̈, y = a₁z + a₄ż + a₅z̈.
         let [alpha, beta] = op.damping;
         let combine = |i: usize, c: [f64; 3]| {
@@ -269,6 +311,9 @@ impl<const N: usize, const H: usize, const NL: usize> Engine<N, H, NL> for Lean<
                 }
             }
             *e = em.add(ea.mul(C::new(beta, -speed * op.pencil.lambda[kk]))).add(force);
+        }
+        if let Some(c) = op.element_damping {
+            add_element_damping(&mut eigen, &model.rotor.element_damping, vt, &y, c);
         }
         // 2. The linear positions of the nonlinear coordinates: q₀ = V_P D e
         //    on the shaft, the pedestal's own.

@@ -10,11 +10,14 @@
 //!   M_h z̈ + (C_h − iΩ G_h) ż + (K_h − iΩ̇ G_h) z = F,   F = F_x + i F_y,
 //! ```
 //!
-//! with `M_h`, `K_h`, `C_h = αM_h + βK_h` the one-plane matrices and `G_h`
+//! with `M_h`, `K_h`, `C_h = αM_h + βK_h + C_e` the one-plane matrices and `G_h`
 //! the gyroscopic coupling between the planes (`(Gu)_x = G_h u_y`,
 //! `(Gu)_y = −G_h u_x`), all real and symmetric. The pedestal is a pair of
 //! its own, not isotropic (the foundation spring acts in x, the looseness
 //! law in y) but coupled to the shaft only through the right oil film.
+//! `C_e` is the shaft elements' own damping, `Σ (α_e M_e + β_e K_e)` over
+//! elements whose pairs differ (ROSS's elemental damping); it is zero for
+//! the paper's rotor, whose damping is the Rayleigh pair alone.
 
 use nalgebra::{ArrayStorage, SMatrix, SVector};
 
@@ -60,6 +63,9 @@ pub struct RotorModel<const H: usize> {
     pub disc1: [usize; 2],
     /// The same of disc 2's.
     pub disc2: [usize; 2],
+    /// The shaft elements' own damping `C_e = Σ (α_e M_e + β_e K_e)`, N·s/m,
+    /// on top of the Rayleigh pair of the parameters (zero: none).
+    pub element_damping: SMatrix<f64, H, H>,
 }
 
 /// One plane's block of a committed table of the reduced shaft (pairs of
@@ -105,6 +111,7 @@ static REDUCED: RotorModel<N_PAIRS> = RotorModel {
     mass: plane(&matrices::SHAFT_MASS, false),
     stiffness: plane(&matrices::SHAFT_STIFFNESS, false),
     gyroscopic: plane(&matrices::SHAFT_GYROSCOPIC, true),
+    element_damping: SMatrix::from_array_storage(ArrayStorage([[0.0; N_PAIRS]; N_PAIRS])),
     weight_per_g: vertical(&matrices::SHAFT_WEIGHT_PER_G),
     rayleigh_omega: matrices::RAYLEIGH_OMEGA,
     polar_inertia: SHAFT_POLAR_INERTIA,
@@ -119,12 +126,21 @@ impl<const H: usize> RotorModel<H> {
         mass: SMatrix::from_array_storage(ArrayStorage([[0.0; H]; H])),
         stiffness: SMatrix::from_array_storage(ArrayStorage([[0.0; H]; H])),
         gyroscopic: SMatrix::from_array_storage(ArrayStorage([[0.0; H]; H])),
+        element_damping: SMatrix::from_array_storage(ArrayStorage([[0.0; H]; H])),
         weight_per_g: SVector::from_array_storage(ArrayStorage([[0.0; H]])),
         rayleigh_omega: [0.0; 2],
         polar_inertia: 0.0,
         disc1: [0; 2],
         disc2: [0; 2],
     };
+}
+
+impl<const H: usize> RotorModel<H> {
+    /// Whether the shaft's elements have damping of their own (`C_e ≠ 0`):
+    /// the step and the damping forces add its terms only then.
+    pub fn has_element_damping(&self) -> bool {
+        self.element_damping.iter().any(|&c| c != 0.0)
+    }
 }
 
 impl RotorModel<N_PAIRS> {
@@ -320,11 +336,16 @@ impl<const H: usize> Model<H> {
         Cholesky::new(self.rotor.mass.data.0).ok_or(BuildError::SingularMass)
     }
 
-    /// `C_h x = αM_h x + βK_h x`.
+    /// `C_h x = αM_h x + βK_h x + C_e x`.
     pub(crate) fn damping_times(&self, x: &[f64; H]) -> [f64; H] {
         let [alpha, beta] = self.rayleigh;
         let (m, k) = (mul(&self.rotor.mass, x), mul(&self.rotor.stiffness, x));
-        core::array::from_fn(|i| alpha * m[i] + beta * k[i])
+        let mut c: [f64; H] = core::array::from_fn(|i| alpha * m[i] + beta * k[i]);
+        if self.rotor.has_element_damping() {
+            let e = mul(&self.rotor.element_damping, x);
+            c.iter_mut().zip(e).for_each(|(c, e)| *c += e);
+        }
+        c
     }
 
     /// The linear matrices of all `N` coordinates, assembled (for linear
@@ -333,6 +354,7 @@ impl<const H: usize> Model<H> {
         let r = self.rotor;
         let pairs = self.pairs;
         let [alpha, beta] = self.rayleigh;
+        let own = r.has_element_damping();
         let mut d = LinearDynamics {
             mass: SMatrix::zeros(),
             damping: SMatrix::zeros(),
@@ -347,6 +369,9 @@ impl<const H: usize> Model<H> {
                     d.mass[(pi + c, pj + c)] = m;
                     d.stiffness[(pi + c, pj + c)] = k;
                     d.damping[(pi + c, pj + c)] = m * alpha + k * beta;
+                    if own {
+                        d.damping[(pi + c, pj + c)] += r.element_damping[(i, j)];
+                    }
                 }
                 d.gyroscopic[(pi, pj + 1)] = r.gyroscopic[(i, j)];
                 d.gyroscopic[(pi + 1, pj)] = -r.gyroscopic[(i, j)];
