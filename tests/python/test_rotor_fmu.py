@@ -133,6 +133,20 @@ def fmu_run(fmu, fmi, speed, steps, h):
     return rows
 
 
+def fmu_equals_simulate(fmu, fmi, rotor, tmp_path, rpm, duration, rate, path=None):
+    """`rotorbed simulate --rotor` of `rotor` (or `path`) at `rpm` and the
+    FMU driven in steps of 1/`rate` from the same start: every raw output
+    equal, bit for bit. The CSV rows, the FMU's rows and the outputs compared."""
+    rows = simulate_cli(rotor, tmp_path, rpm, duration, rate, path=path)
+    direct = fmu_run(fmu, fmi, rpm * RPM, len(rows), 1.0 / rate)
+    names = [n for n in direct[0] if raw(n)]
+    for name in names:
+        cli = np.array([float(r[column(name)]) for r in rows])
+        out = np.array([r[name] for r in direct])
+        assert np.array_equal(cli, out), f"{rotor} {name}: worst {np.max(np.abs(cli - out))}"
+    return rows, direct, names
+
+
 @pytest.mark.parametrize("rotor", ROTORS)
 @pytest.mark.parametrize("fmi", ["2", "3"])
 def test_the_fmus_outputs_equal_simulate_rotor_on_the_same_run(fmus, rotor, fmi, tmp_path):
@@ -143,15 +157,9 @@ def test_the_fmus_outputs_equal_simulate_rotor_on_the_same_run(fmus, rotor, fmi,
     speed as its input, whose steps are the differences of its time grid
     (1 ms to within rounding), to 1e-9 of each output's range."""
     rpm, duration, rate = 3000.0, 0.25, 1000.0
-    rows = simulate_cli(rotor, tmp_path, rpm, duration, rate)
-    speed = rpm * RPM
-    direct = fmu_run(fmus[rotor, fmi], fmi, speed, len(rows), 1.0 / rate)
-    names = [n for n in direct[0] if raw(n)]
+    rows, direct, names = fmu_equals_simulate(fmus[rotor, fmi], fmi, rotor, tmp_path, rpm, duration, rate)
     assert len(names) >= 5
-    for name in names:
-        cli = np.array([float(r[column(name)]) for r in rows])
-        fmu = np.array([r[name] for r in direct])
-        assert np.array_equal(cli, fmu), f"{rotor} {name}: worst {np.max(np.abs(cli - fmu))}"
+    speed = rpm * RPM
     signal = np.array([(0.0, speed), (duration, speed)], dtype=[("time", np.float64), ("speed", np.float64)])
     res = simulate_fmu(str(fmus[rotor, fmi]), stop_time=duration, output_interval=1.0 / rate, input=signal,
                        start_values={"initial_speed": speed})
@@ -296,15 +304,8 @@ def test_the_fmu_of_a_rotor_with_its_elements_own_damping_equals_simulate(tmp_pa
     fmu = tmp_path / "damped.fmu"
     subprocess.run([str(ROTORBED), "fmu", "--rotor", str(rotor), "--out", str(fmu)], check=True, capture_output=True)
     assert validate_fmu(str(fmu)) == []
-    rpm, rate = 3000.0, 1000.0
-    rows = simulate_cli("damped", tmp_path, rpm, 0.25, rate, path=rotor)
-    direct = fmu_run(fmu, "2", rpm * RPM, len(rows), 1.0 / rate)
-    names = [n for n in direct[0] if raw(n)]
+    _, direct, names = fmu_equals_simulate(fmu, "2", "damped", tmp_path, 3000.0, 0.25, 1000.0, path=rotor)
     assert len(names) >= 8
-    for name in names:
-        cli = np.array([float(r[column(name)]) for r in rows])
-        out = np.array([r[name] for r in direct])
-        assert np.array_equal(cli, out), f"{name}: worst {np.max(np.abs(cli - out))}"
     assert np.ptp([r["Disk_0.x"] for r in direct]) > 1e-7, "the unbalance moves the disc"
 
 
