@@ -405,6 +405,7 @@ fn the_rotor_command_summarises_and_draws_a_rotor() {
         "on pedestal pedestal",
         "rub rub at node 19",
         "full-order model: 102 coordinates; nonlinear coordinates: 8",
+        "damping: Rayleigh, ξ₁ = 0.02, ξ₂ = 0.02 (reference supports 1e9 N/m)",
         "12 boundary translations + 12 modes",
         ": 26 coordinates",
     ] {

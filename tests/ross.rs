@@ -181,6 +181,15 @@ fn the_elements_own_differing_damping_has_rosss_modes() {
     let sleeves: Vec<[f64; 2]> = rotor.elements.iter().flat_map(|e| e.layers.iter().map(|l| l.damping)).collect();
     assert_eq!(sleeves, [[0.0, 2e-4], [6.0, 5e-5]]);
     full_and_reduced_are_rosss(name);
+    let out = Command::new(env!("CARGO_BIN_EXE_rotorbed"))
+        .args(["rotor", fixture(&format!("{name}.toml")).to_str().unwrap()])
+        .output()
+        .unwrap();
+    let summary = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        summary.contains("damping: α = 0 1/s, β = 0 s; the elements' own α, β on 6 of 6 elements and 2 of 2 layers"),
+        "{summary}"
+    );
     // Without its elements' damping (every alpha and beta of the file 0)
     // the log decrements are not ROSS's: the agreement above is the damping's.
     let text = std::fs::read_to_string(fixture(&format!("{name}.toml"))).unwrap();

@@ -7,7 +7,7 @@ use crate::core_model::{image, ImageSizes};
 use crate::full::FullShaft;
 use crate::linear::{distinct, natural_frequencies_hz};
 use crate::reduction::Reduction;
-use crate::rotor::{draw, BearingLaw, CasingCentre, ProbeAt, Rotor};
+use crate::rotor::{draw, BearingLaw, CasingCentre, Damping, ProbeAt, Rotor};
 
 use super::CliError;
 
@@ -140,6 +140,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             "modes_kept": s.modes,
             "resolves_hz": s.resolves_hz,
             "bending_hz": s.bending_hz,
+            "damping": damping(&rotor),
         });
         say!("{out}");
     } else {
@@ -247,6 +248,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                 dirs.iter().map(|d| format!("{}.{d}", p.name)).collect::<Vec<_>>().join(", ")
             );
         }
+        say!("  damping: {}", damping(&rotor));
         say!(
             "  full-order model: {} coordinates; nonlinear coordinates: {}",
             s.full_coordinates,
@@ -275,4 +277,26 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         }
     }
     Ok(())
+}
+
+/// The shaft's damping in words: the rotor's pair, and how many elements
+/// (and layers) add one of their own.
+fn damping(rotor: &Rotor) -> String {
+    let pair = match rotor.damping {
+        Damping::Rayleigh { xi, support_stiffness } => {
+            format!("Rayleigh, ξ₁ = {}, ξ₂ = {} (reference supports {support_stiffness:e} N/m)", xi[0], xi[1])
+        }
+        Damping::Coefficients { alpha, beta } => format!("α = {alpha} 1/s, β = {beta} s"),
+    };
+    if !rotor.has_element_damping() {
+        return pair;
+    }
+    let own = rotor.elements.iter().filter(|e| e.damping != [0.0; 2]).count();
+    let layers: Vec<_> = rotor.elements.iter().flat_map(|e| &e.layers).collect();
+    let own_layers = layers.iter().filter(|l| l.damping != [0.0; 2]).count();
+    let mut text = format!("{pair}; the elements' own α, β on {own} of {} elements", rotor.elements.len());
+    if !layers.is_empty() {
+        text += &format!(" and {own_layers} of {} layers", layers.len());
+    }
+    text
 }

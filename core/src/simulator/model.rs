@@ -16,8 +16,9 @@
 //! its own, not isotropic (the foundation spring acts in x, the looseness
 //! law in y) but coupled to the shaft only through the right oil film.
 //! `C_e` is the shaft elements' own damping, `Σ (α_e M_e + β_e K_e)` over
-//! elements whose pairs differ (ROSS's elemental damping); it is zero for
-//! the paper's rotor, whose damping is the Rayleigh pair alone.
+//! the elements that have a pair of their own (ROSS's elemental damping,
+//! non-proportional where the pairs differ); it is zero for the paper's
+//! rotor, whose damping is the Rayleigh pair alone.
 
 use nalgebra::{ArrayStorage, SMatrix, SVector};
 
