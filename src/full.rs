@@ -75,13 +75,11 @@ impl FullShaft {
         }
         // Each element's (and layer's) own pair on its own matrices.
         let mut element_damping = DMatrix::zeros(n, n);
-        for (e, element, [alpha, beta]) in rotor.damped_layers() {
-            if [alpha, beta] != [0.0; 2] {
-                let (m, k) = (element.mass(), element.stiffness());
-                for i in 0..8 {
-                    for j in 0..8 {
-                        element_damping[(4 * e + i, 4 * e + j)] += alpha * m[(i, j)] + beta * k[(i, j)];
-                    }
+        for (e, element, pair) in rotor.damped_layers() {
+            for (which, c) in [(ShaftMatrix::Mass, pair[0]), (ShaftMatrix::Stiffness, pair[1])] {
+                if c != 0.0 {
+                    let at = |i| 4 * e + i;
+                    assemble(std::slice::from_ref(&element), which, |i, j, v| element_damping[(at(i), at(j))] += c * v);
                 }
             }
         }
