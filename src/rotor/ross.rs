@@ -443,7 +443,7 @@ pub fn rotor_file(text: &str, file: &str, name: &str) -> Result<String, RotorFil
         let _ = writeln!(w, "\n[[probe]]\nname = {}\npedestal = {}", quote(&p.name), quote(&p.name));
     }
     let _ = writeln!(w, "\n[damping]");
-    if own == ElementDamping::Common(alpha_beta) {
+    if matches!(own, ElementDamping::Common(_)) {
         let _ = writeln!(w, "# every shaft element's own alpha and beta (ROSS's elemental damping)");
     } else if own == ElementDamping::Each {
         let _ = writeln!(w, "# none beyond the shaft elements' own alpha and beta (ROSS's elemental damping)");
