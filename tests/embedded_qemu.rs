@@ -381,7 +381,22 @@ fn firmware_on_qemu_matches_host_bit_for_bit() {
             eprintln!("{}: {line}", v.name);
         }
         eprintln!("{}: {n} values bit-identical with the host", v.name);
+        let free = stack_free(&text);
+        assert!(free >= HEADROOM, "{}: {free} B of the stack left unused, less than {HEADROOM} B", v.name);
     }
+}
+
+/// Bytes of its 32 KiB that the paper rotor's firmware must leave unused
+/// at its peak: the stack painting fails only at 0, and a simulator no
+/// longer built in place (8 KB through the stack on its first build) once
+/// left 108 B.
+const HEADROOM: usize = 2048;
+
+/// The stack the firmware never reached: `stack <peak> <available>`.
+fn stack_free(text: &str) -> usize {
+    let line = text.lines().find(|l| l.starts_with("stack ")).expect("a stack line");
+    let w: Vec<usize> = line.split_whitespace().skip(1).map(|x| x.parse().expect("bytes")).collect();
+    w[1] - w[0]
 }
 
 /// The overhung rotor's sizes at its own reduction: shaft pairs H, no
